@@ -1,0 +1,64 @@
+"""The fuzzy scene model of Buoncompagni, Mastrogiovanni and Saffiotti, computed exactly.
+
+Pure functions and small frozen values over numbers: no I/O, no clock, no language. The public
+surface is what this module exports; everything else is implementation.
+
+- M1: `scene_individual` / `sigma_counts` (the paper's equation 2) -> `SceneIndividual`
+- M2: `learn_class` (increasing shoulders, fuzziness phi) or `SceneClass.of` (explicit shoulders)
+- recognition: `ClassTable`, `recognition_degrees`, `ranked` (min t-norm; threshold theta)
+- hierarchy: `subsumption_degree`, `Hierarchy`, `extended`, `hierarchy_of` (Lukasiewicz, closed form)
+"""
+
+from reasoner.class_table import ClassTable, ranked, recognition_degrees
+from reasoner.errors import (
+    EmptySceneError,
+    FuzzinessError,
+    IndividualError,
+    ReasonerError,
+    ScenechatError,
+    ShoulderError,
+)
+from reasoner.hierarchy import Hierarchy, extended, hierarchy_of, pairs_with
+from reasoner.individual import SceneIndividual, feature_name
+from reasoner.scene_class import (
+    DEFAULT_FUZZINESS,
+    SceneClass,
+    check_fuzziness,
+    check_threshold,
+    learn_class,
+)
+from reasoner.shoulder import Shoulder, shoulder_values
+from reasoner.sigma_count import scene_individual, sigma_counts
+from reasoner.subsumption import subsumption_degree
+
+DEFAULT_THRESHOLD = 0.97
+"""theta: the paper counts a scene as recognised from this degree on."""
+
+__all__ = [
+    "DEFAULT_FUZZINESS",
+    "DEFAULT_THRESHOLD",
+    "ClassTable",
+    "EmptySceneError",
+    "FuzzinessError",
+    "Hierarchy",
+    "IndividualError",
+    "ReasonerError",
+    "SceneClass",
+    "SceneIndividual",
+    "ScenechatError",
+    "Shoulder",
+    "ShoulderError",
+    "check_fuzziness",
+    "check_threshold",
+    "extended",
+    "feature_name",
+    "hierarchy_of",
+    "learn_class",
+    "pairs_with",
+    "ranked",
+    "recognition_degrees",
+    "scene_individual",
+    "shoulder_values",
+    "sigma_counts",
+    "subsumption_degree",
+]

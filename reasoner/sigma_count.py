@@ -1,0 +1,60 @@
+"""M1, the paper's equation (2): sigma counts of typed targets per relation.
+
+    e(T, R) = sum over references r of  max over targets t != r of  min(T(t), R(r, t))
+
+Pure array code: the caller (grounding) has already validated the percepts and laid them out as
+matrices, so nothing here checks shapes beyond what numpy does. Sums are correctly rounded
+(`math.fsum`) so that the paper's .9 + .3 is exactly 1.2, not 1.2000000000000002.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from reasoner.individual import SceneIndividual, feature_name
+
+FloatArray = npt.NDArray[np.float64]
+
+
+def sigma_counts(type_degrees: npt.ArrayLike, relation_degrees: npt.ArrayLike) -> FloatArray:
+    """Counts e[type, relation] from memberships and relation degrees.
+
+    `type_degrees` is (objects, types); `relation_degrees` is (relations, references, targets),
+    so `relation_degrees[k, r, t]` is "t stands in relation k to r". Returns (types, relations).
+    """
+    types = np.asarray(type_degrees, dtype=float)
+    relations = np.array(relation_degrees, dtype=float)
+    n_objects = types.shape[0]
+    n_types = types.shape[1] if types.ndim == 2 else 0
+    counts = np.zeros((n_types, relations.shape[0]))
+    if n_objects < 2 or n_types == 0:
+        return counts
+    diagonal = np.arange(n_objects)
+    relations[:, diagonal, diagonal] = 0.0  # t != r: a zero never wins a max over [0, 1]
+    for k in range(relations.shape[0]):
+        # (types, references, targets) -> best target per reference -> (types, references)
+        best = np.minimum(types.T[:, None, :], relations[k][None, :, :]).max(axis=2)
+        counts[:, k] = [math.fsum(row) for row in best]
+    return counts
+
+
+def scene_individual(
+    *,
+    type_names: Sequence[str],
+    type_degrees: npt.ArrayLike,
+    relation_labels: Sequence[str],
+    relation_degrees: npt.ArrayLike,
+) -> SceneIndividual:
+    """M1 with the feature names attached: the individual `S` of the paper's equation (1)."""
+    counts = sigma_counts(type_degrees, relation_degrees)
+    return SceneIndividual.of(
+        {
+            feature_name(type_name, label): float(counts[j, k])
+            for j, type_name in enumerate(type_names)
+            for k, label in enumerate(relation_labels)
+        }
+    )
