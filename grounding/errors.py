@@ -1,0 +1,13 @@
+"""Errors of the grounding layer: percepts that cannot be taken as they came."""
+
+from __future__ import annotations
+
+from reasoner.errors import ScenechatError
+
+
+class GroundingError(ScenechatError):
+    """The root of grounding's errors."""
+
+
+class FrameError(GroundingError, ValueError):
+    """A percept frame is malformed; the message names the frame, the field and what was expected."""

@@ -1,0 +1,259 @@
+"""The percept frame of INTERFACES.md, validated once at the boundary.
+
+Everything below this module trusts a `Frame`: ids are unique, degrees lie in [0, 1], numbers are
+finite, relation words are known. Every refusal is a single `FrameError` whose message names the
+frame, the field and what was expected, so a person (or a perception pipeline's log) can fix it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from grounding.errors import FrameError
+from grounding.vocabulary import RELATION_LABELS
+
+DEFAULT_SIZE_M: tuple[float, float, float] = (0.1, 0.1, 0.1)
+"""Extents assumed for an object whose frame gives no `size`: a 10 cm cube."""
+
+MAX_OBJECTS = 10_000
+"""A frame larger than this is refused rather than ground for seconds: no tabletop has it."""
+
+_TYPE_NAME = re.compile(r"[A-Z][A-Za-z0-9]*\Z")
+_OBJECT_KEYS = frozenset({"id", "types", "position", "size"})
+_RELATION_KEYS = frozenset({"relation", "reference", "target", "degree"})
+_FRAME_KEYS = frozenset({"objects", "relations"})
+
+Vector3 = tuple[float, float, float]
+
+
+@dataclass(frozen=True, slots=True)
+class PerceivedObject:
+    """One object on the table, in the table frame (+x robot's right, +y away, +z up)."""
+
+    id: str
+    types: tuple[tuple[str, float], ...]
+    position_in_table_m: Vector3 | None
+    size_m: Vector3
+
+    def type_degree(self, type_name: str) -> float:
+        return dict(self.types).get(type_name, 0.0)
+
+    def likeliest_type(self) -> tuple[str, float]:
+        """The type of highest degree (first in name order on a tie)."""
+        return max(self.types, key=lambda item: item[1])
+
+
+@dataclass(frozen=True, slots=True)
+class GivenRelation:
+    """`target` stands in `relation` to `reference` with `degree`, as perception stated it."""
+
+    relation: str
+    reference: str
+    target: str
+    degree: float
+
+
+@dataclass(frozen=True, slots=True)
+class Frame:
+    """A complete snapshot of the percepts. `relations` is None when geometry must supply them."""
+
+    objects: tuple[PerceivedObject, ...]
+    relations: tuple[GivenRelation, ...] | None
+    source: str
+
+    def object_ids(self) -> tuple[str, ...]:
+        return tuple(o.id for o in self.objects)
+
+
+def load_frame(path: Path) -> Frame:
+    """A frame from a JSON file; a missing, unreadable or malformed file is one FrameError."""
+    source = str(path)
+    if path.is_dir():
+        raise FrameError(f"frame {source}: is a directory; expected a JSON frame file")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FrameError(f"frame {source}: no such file; give the path of a JSON frame") from None
+    except UnicodeDecodeError:
+        raise FrameError(f"frame {source}: not UTF-8 text; expected a JSON frame") from None
+    except OSError as error:
+        raise FrameError(f"frame {source}: cannot be read ({error.strerror})") from None
+    return parse_frame_text(text, source=source)
+
+
+def parse_frame_text(text: str, *, source: str) -> Frame:
+    """A frame from JSON text; NaN and Infinity are refused like any other bad number."""
+    if not text.strip():
+        raise FrameError(f"frame {source}: is empty; expected a JSON object with 'objects'")
+    try:
+        data = json.loads(text, parse_constant=_refuse_constant)
+    except json.JSONDecodeError as error:
+        raise FrameError(
+            f"frame {source}: not valid JSON ({error.msg} at line {error.lineno}, "
+            f"column {error.colno}); expected an object with 'objects'"
+        ) from None
+    except ValueError as error:
+        raise FrameError(f"frame {source}: {error}") from None
+    return parse_frame(data, source=source)
+
+
+def parse_frame(data: object, *, source: str) -> Frame:
+    """A frame from decoded JSON, checked field by field."""
+    where = _Where(source)
+    if not isinstance(data, Mapping):
+        raise where.error("", "a JSON object with 'objects'", data)
+    _check_keys(data, _FRAME_KEYS, where, "")
+    if "objects" not in data:
+        raise FrameError(f"frame {source}: missing 'objects'; expected a list of objects")
+    objects = _objects(data["objects"], where, geometry_needed="relations" not in data)
+    relations = None
+    if "relations" in data:
+        relations = _relations(data["relations"], where, {o.id for o in objects})
+    return Frame(objects=objects, relations=relations, source=source)
+
+
+def _refuse_constant(name: str) -> float:
+    raise ValueError(f"{name} is not a number a frame may hold; use a finite number")
+
+
+class _Where:
+    """Builds the one message of a refusal: frame, field, what was expected, what came."""
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+
+    def error(self, field: str, expected: str, got: object) -> FrameError:
+        place = f"frame {self.source}: {field}: " if field else f"frame {self.source}: "
+        return FrameError(f"{place}expected {expected}, got {_shown(got)}")
+
+
+def _shown(value: object) -> str:
+    text = json.dumps(value) if _is_json(value) else repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _is_json(value: object) -> bool:
+    try:
+        json.dumps(value, allow_nan=False)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def _check_keys(data: Mapping[str, object], allowed: frozenset[str], where: _Where, field: str) -> None:
+    unknown = sorted(str(k) for k in data if k not in allowed)
+    if unknown:
+        prefix = f"{field}." if field else ""
+        raise where.error(
+            f"{prefix}{unknown[0]}", f"only the keys {', '.join(sorted(allowed))}", data[unknown[0]]
+        )
+
+
+def _objects(value: object, where: _Where, *, geometry_needed: bool) -> tuple[PerceivedObject, ...]:
+    if not isinstance(value, list):
+        raise where.error("objects", "a list of objects", value)
+    if len(value) > MAX_OBJECTS:
+        raise where.error("objects", f"at most {MAX_OBJECTS} objects", f"{len(value)} objects")
+    objects: list[PerceivedObject] = []
+    seen: set[str] = set()
+    for index, item in enumerate(value):
+        perceived = _object(item, where, f"objects[{index}]", geometry_needed=geometry_needed)
+        if perceived.id in seen:
+            raise where.error(f"objects[{index}].id", "an id not used by another object", perceived.id)
+        seen.add(perceived.id)
+        objects.append(perceived)
+    return tuple(objects)
+
+
+def _object(item: object, where: _Where, field: str, *, geometry_needed: bool) -> PerceivedObject:
+    if not isinstance(item, Mapping):
+        raise where.error(field, "an object with 'id' and 'types'", item)
+    _check_keys(item, _OBJECT_KEYS, where, field)
+    object_id = item.get("id")
+    if not isinstance(object_id, str) or not object_id.strip():
+        raise where.error(f"{field}.id", "a non-empty string", object_id)
+    types = _types(item.get("types"), where, f"{field}.types")
+    position = None
+    if "position" in item or geometry_needed:
+        position = _vector(item.get("position"), where, f"{field}.position", positive=False)
+    size = DEFAULT_SIZE_M
+    if "size" in item:
+        size = _vector(item["size"], where, f"{field}.size", positive=True)
+    return PerceivedObject(id=object_id, types=types, position_in_table_m=position, size_m=size)
+
+
+def _types(value: object, where: _Where, field: str) -> tuple[tuple[str, float], ...]:
+    if not isinstance(value, Mapping) or not value:
+        raise where.error(field, "an object of type names to degrees, with at least one", value)
+    types: list[tuple[str, float]] = []
+    for name, degree in value.items():
+        if not _TYPE_NAME.match(name):
+            raise where.error(f"{field}.{name}", "a capitalised type name such as Book", name)
+        types.append((name, _degree(degree, where, f"{field}.{name}")))
+    return tuple(sorted(types))
+
+
+def _degree(value: object, where: _Where, field: str) -> float:
+    if not _is_number(value) or not 0.0 <= float(value) <= 1.0:  # type: ignore[arg-type]
+        raise where.error(field, "a degree in [0, 1]", value)
+    return float(value)  # type: ignore[arg-type]
+
+
+def _vector(value: object, where: _Where, field: str, *, positive: bool) -> Vector3:
+    ok = isinstance(value, Sequence) and not isinstance(value, str) and len(value) == 3
+    if ok and all(_is_number(v) for v in value):  # type: ignore[union-attr]
+        x, y, z = (float(v) for v in value)  # type: ignore[union-attr]
+        if not positive or min(x, y, z) > 0.0:
+            return (x, y, z)
+    what = "three positive numbers [dx, dy, dz] in metres" if positive else (
+        "three numbers [x, y, z] in metres (needed when the frame has no 'relations')"
+    )
+    raise where.error(field, what, value)
+
+
+def _relations(value: object, where: _Where, ids: set[str]) -> tuple[GivenRelation, ...]:
+    if not isinstance(value, list):
+        raise where.error("relations", "a list of relations", value)
+    relations: list[GivenRelation] = []
+    seen: set[tuple[str, str, str]] = set()
+    for index, item in enumerate(value):
+        relation = _relation(item, where, f"relations[{index}]", ids)
+        key = (relation.relation, relation.reference, relation.target)
+        if key in seen:
+            raise where.error(f"relations[{index}]", "each relation stated once", item)
+        seen.add(key)
+        relations.append(relation)
+    return tuple(relations)
+
+
+def _relation(item: object, where: _Where, field: str, ids: set[str]) -> GivenRelation:
+    if not isinstance(item, Mapping):
+        raise where.error(field, "an object with relation, reference, target, degree", item)
+    _check_keys(item, _RELATION_KEYS, where, field)
+    word = item.get("relation")
+    if word not in RELATION_LABELS:
+        raise where.error(f"{field}.relation", f"one of {', '.join(RELATION_LABELS)}", word)
+    ends = []
+    for end in ("reference", "target"):
+        object_id = item.get(end)
+        if object_id not in ids:
+            raise where.error(f"{field}.{end}", "the id of an object in this frame", object_id)
+        ends.append(str(object_id))
+    if ends[0] == ends[1]:
+        raise where.error(f"{field}.target", "an object other than the reference", ends[1])
+    degree = _degree(item.get("degree"), where, f"{field}.degree")
+    return GivenRelation(relation=str(word), reference=ends[0], target=ends[1], degree=degree)
+
+
+def _is_number(value: object) -> bool:
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:  # an integer too large for a float
+        return False

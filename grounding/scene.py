@@ -1,0 +1,90 @@
+"""Grounding a frame: relation degrees for every pair, then the scene individual (M1).
+
+Explicit relations are used exactly as given (the paper's simulated perception); a frame without
+them is grounded from its geometry. The result keeps the relation matrices so that referring,
+explaining and drawing can all read the same degrees the individual was computed from.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from grounding.frame import Frame, GivenRelation
+from grounding.spatial import directional_degrees
+from grounding.vocabulary import GEOMETRIC_RELATIONS, RELATION_LABELS
+from reasoner import SceneIndividual, scene_individual
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True, slots=True)
+class RelationDegree:
+    """"`target` is `relation` of `reference`" holds to `degree` (> 0)."""
+
+    relation: str
+    reference: str
+    target: str
+    degree: float
+
+
+@dataclass(frozen=True, eq=False)
+class GroundedScene:
+    """A frame with its relations and its individual: everything a turn needs of the percepts."""
+
+    frame: Frame
+    type_names: tuple[str, ...]
+    relation_words: tuple[str, ...]
+    relation_degrees: FloatArray
+    individual: SceneIndividual
+
+    def relations(self) -> list[RelationDegree]:
+        """Every relation with degree > 0, in relation-word then object order."""
+        ids = self.frame.object_ids()
+        return [
+            RelationDegree(word, ids[r], ids[t], float(self.relation_degrees[k, r, t]))
+            for k, word in enumerate(self.relation_words)
+            for r, t in zip(*np.nonzero(self.relation_degrees[k]), strict=True)
+        ]
+
+
+def ground(frame: Frame) -> GroundedScene:
+    """The frame's relations and individual."""
+    type_names = tuple(sorted({name for o in frame.objects for name, _ in o.types}))
+    type_degrees = np.array(
+        [[o.type_degree(name) for name in type_names] for o in frame.objects], dtype=float
+    ).reshape(len(frame.objects), len(type_names))
+    if frame.relations is not None:
+        words, degrees = _given_relations(frame.object_ids(), frame.relations)
+    else:
+        words, degrees = _geometric_relations(frame)
+    individual = scene_individual(
+        type_names=type_names,
+        type_degrees=type_degrees,
+        relation_labels=[RELATION_LABELS[w] for w in words],
+        relation_degrees=degrees,
+    )
+    return GroundedScene(frame, type_names, words, degrees, individual)
+
+
+def _given_relations(
+    ids: tuple[str, ...], relations: tuple[GivenRelation, ...]
+) -> tuple[tuple[str, ...], FloatArray]:
+    words = tuple(w for w in RELATION_LABELS if any(r.relation == w for r in relations))
+    index = {object_id: i for i, object_id in enumerate(ids)}
+    degrees = np.zeros((len(words), len(index), len(index)))
+    for relation in relations:
+        k = words.index(relation.relation)
+        degrees[k, index[relation.reference], index[relation.target]] = relation.degree
+    return words, degrees
+
+
+def _geometric_relations(frame: Frame) -> tuple[tuple[str, ...], FloatArray]:
+    positions = np.array([o.position_in_table_m for o in frame.objects], dtype=float)
+    if len(frame.objects) == 0:
+        return GEOMETRIC_RELATIONS, np.zeros((len(GEOMETRIC_RELATIONS), 0, 0))
+    return GEOMETRIC_RELATIONS, np.stack(
+        [directional_degrees(positions, word) for word in GEOMETRIC_RELATIONS]
+    )
