@@ -1,0 +1,188 @@
+"""The `scenechat` command line (INTERFACES.md, "Command line").
+
+    scenechat [chat] [options]       talk to the robot (the embedded demo table by default)
+    scenechat run SCRIPT... [opts]   play dialogue scripts; exit 0 only if every expectation held
+    scenechat review FILE.rrd        summarise a recorded session
+
+Exit status: 0 success, 1 an expectation failed, 2 a usage or input error (with one message).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from dialogue import hooks, paths
+from dialogue.chat import chat
+from dialogue.errors import DialogueError
+from dialogue.manager import DialogueManager
+from dialogue.memory import IN_MEMORY, SceneMemory
+from dialogue.script import ScriptResult, play
+from dialogue.turn import Turn
+from grounding import DEFAULT_DEMO_SCENE, Frame, demo_frame, load_frame, parse_frame_text
+from reasoner import ScenechatError
+
+USAGE_ERROR = 2
+EXPECTATION_FAILED = 1
+COMMANDS = ("chat", "run", "review")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = list(sys.argv[1:] if argv is None else argv)
+    if not args or (args[0] not in COMMANDS and args[0] not in ("-h", "--help", "--version")):
+        args.insert(0, "chat")
+    parser = _parser()
+    options = parser.parse_args(args)
+    try:
+        status: int = options.handler(options)
+    except ScenechatError as error:
+        print(f"scenechat: {error}", file=sys.stderr)
+        return USAGE_ERROR
+    except KeyboardInterrupt:
+        return 130
+    return status
+
+
+# -- commands ------------------------------------------------------------------------------
+def _chat(options: argparse.Namespace) -> int:
+    frame, percepts = _percepts(options.percepts)
+    with _Session(options, frame) as session:
+        return chat(session.manager, percepts=percepts, as_json=options.json)
+
+
+def _run(options: argparse.Namespace) -> int:
+    frame, _ = _percepts(options.percepts)
+    failed = 0
+    with _Session(options, frame) as session:
+        for script in options.scripts:
+            result = play(
+                session.manager,
+                Path(script),
+                on_turn=lambda turn: _print_turn(turn, as_json=options.json),
+            )
+            failed += _report(result)
+            if session.manager.finished:
+                break
+    return EXPECTATION_FAILED if failed else 0
+
+
+def _review(options: argparse.Namespace) -> int:
+    review = hooks.plugin("review")
+    if review is None:
+        raise DialogueError("the recording plugin (viz) is not installed; reinstall scenechat")
+    status: int = review(Path(options.recording))  # type: ignore[assignment]
+    return status
+
+
+# -- pieces --------------------------------------------------------------------------------
+class _Session:
+    """The memory, the manager and the recorder of one command, closed in the right order."""
+
+    def __init__(self, options: argparse.Namespace, frame: Frame) -> None:
+        memory_path = options.memory or str(paths.default_memory())
+        if options.memory is None:
+            paths.default_memory().parent.mkdir(parents=True, exist_ok=True)
+        self.memory = SceneMemory.open(
+            memory_path, fuzziness=options.fuzziness, threshold=options.threshold
+        )
+        for note in self.memory.overridden():
+            print(f"scenechat: {note}", file=sys.stderr)
+        self.manager = DialogueManager(self.memory, frame=frame)
+        self.recorder = _recorder(options)
+        if self.recorder is not None:
+            self.manager.observe(self.recorder)
+
+    def __enter__(self) -> _Session:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        if self.recorder is not None:
+            self.recorder.close()
+        self.memory.close()
+
+
+def _recorder(options: argparse.Namespace) -> hooks.Recording | None:
+    connect = getattr(options, "connect", None)
+    if options.no_record and connect is None:
+        return None
+    factory = hooks.recorder_factory()
+    if factory is None:
+        print("scenechat: recording plugin not installed; not recording", file=sys.stderr)
+        return None
+    path = None if options.no_record else Path(options.record or paths.default_recording())
+    return factory(path, connect_url=connect)
+
+
+def _percepts(option: str | None) -> tuple[Frame, str]:
+    """The starting percepts and how to name them to the person."""
+    if option is None:
+        return demo_frame(DEFAULT_DEMO_SCENE), f"the demo table (the paper's scene {DEFAULT_DEMO_SCENE})"
+    if option == "-":
+        return parse_frame_text(sys.stdin.read(), source="<stdin>"), "the frame from standard input"
+    return load_frame(Path(option)), f"the frame in {option}"
+
+
+def _print_turn(turn: Turn, *, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(turn.to_json(), ensure_ascii=False), flush=True)
+    else:
+        print(f"you> {turn.user}\nrobot: {turn.reply}", flush=True)
+
+
+def _report(result: ScriptResult) -> int:
+    for failure in result.failures:
+        print(f"FAILED {failure.message()}", file=sys.stderr)
+    held = result.expectations - len(result.failures)
+    print(
+        f"{result.script}: {len(result.turns)} turns, {held} of {result.expectations} "
+        "expectations held",
+        file=sys.stderr,
+    )
+    return len(result.failures)
+
+
+def _unit_interval(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number in (0, 1], got {text!r}") from None
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected a number in (0, 1], got {text!r}")
+    return value
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="scenechat",
+        description="Teach a robot tabletop scenes by example and ask it what it sees.",
+    )
+    parser.add_argument("--version", action="version", version="scenechat 0.1.0")
+    commands = parser.add_subparsers(dest="command", required=True)
+    shared = argparse.ArgumentParser(add_help=False)
+    shared.add_argument("--percepts", metavar="PATH", help="a JSON frame file, or - for stdin")
+    shared.add_argument(
+        "--memory", metavar="PATH", help=f"learned scenes (default {paths.default_memory()}; "
+        f"{IN_MEMORY} keeps nothing)"
+    )
+    shared.add_argument("--record", metavar="PATH.rrd", help="write the session's recording here")
+    shared.add_argument("--no-record", action="store_true", help="write no recording")
+    shared.add_argument("--fuzziness", type=_unit_interval, metavar="PHI", help="phi, default 0.5")
+    shared.add_argument("--threshold", type=_unit_interval, metavar="THETA", help="theta, default 0.97")
+    shared.add_argument("--json", action="store_true", help="print one JSON object per turn")
+    chat_parser = commands.add_parser("chat", parents=[shared], help="talk to the robot")
+    chat_parser.add_argument("--connect", metavar="URL", help="stream to a running rerun viewer")
+    chat_parser.set_defaults(handler=_chat)
+    run_parser = commands.add_parser("run", parents=[shared], help="play dialogue scripts")
+    run_parser.add_argument("scripts", nargs="+", metavar="SCRIPT")
+    run_parser.set_defaults(handler=_run)
+    review_parser = commands.add_parser("review", help="summarise a recorded session")
+    review_parser.add_argument("recording", metavar="FILE.rrd")
+    review_parser.set_defaults(handler=_review)
+    return parser
+
+
+if __name__ == "__main__":
+    sys.exit(main())

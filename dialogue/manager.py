@@ -1,0 +1,278 @@
+"""The dialogue manager: one utterance in, one turn out, against the percepts and the memory.
+
+The manager is the small core every front end drives (the chat, the script runner, tests).
+It never prints and never touches the recording: observers registered with `observe` see each
+finished turn, and an observer that fails is reported once and then left out, so a broken
+recording cannot break a conversation.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import replace
+
+from dialogue import replies
+from dialogue.errors import SceneNameError, UnknownSceneError
+from dialogue.memory import SceneMemory
+from dialogue.turn import Match, Subsumption, Turn, TurnEvent
+from dialogue.understanding import MAX_NAME_CHARS, MAX_UTTERANCE_CHARS, Request, understand
+from grounding import Frame, GroundedScene, demo_frame, ground
+from reasoner import SceneIndividual, ScenechatError, ranked, recognition_degrees
+
+Observer = Callable[[TurnEvent], None]
+
+
+class DialogueManager:
+    """Turns utterances into turns; holds the current percepts and the memory."""
+
+    def __init__(self, memory: SceneMemory, *, frame: Frame | None = None) -> None:
+        self.memory = memory
+        self.world: GroundedScene = ground(frame if frame is not None else demo_frame())
+        self.turns = 0
+        self.finished = False
+        self._observers: list[Observer] = []
+
+    # -- front-end API -------------------------------------------------------------------
+    def observe(self, observer: Observer) -> None:
+        self._observers.append(observer)
+
+    def set_frame(self, frame: Frame) -> None:
+        """Replace the percepts (the frame is already validated)."""
+        self.world = ground(frame)
+
+    def handle(self, utterance: str) -> Turn:
+        """Answer one utterance; user errors become an `error` turn, never an exception."""
+        started = time.perf_counter()
+        self.turns += 1
+        try:
+            turn = self._answer(utterance)
+        except ScenechatError as error:
+            turn = self._turn(utterance, "error", f"Sorry: {error}.", error=str(error))
+        turn = replace(turn, ms=(time.perf_counter() - started) * 1000.0)
+        self._notify(turn)
+        return turn
+
+    def report_error(self, line: str, message: str) -> Turn:
+        """A turn for a failure outside an utterance (a script directive, a bad frame)."""
+        self.turns += 1
+        turn = self._turn(line, "error", f"Sorry: {message}.", error=message)
+        self._notify(turn)
+        return turn
+
+    # -- intents -------------------------------------------------------------------------
+    def _answer(self, utterance: str) -> Turn:
+        if len(utterance) > MAX_UTTERANCE_CHARS:
+            return self._turn(
+                utterance[:80] + "...",
+                "error",
+                f"That is too long for me: say it in at most {MAX_UTTERANCE_CHARS} characters.",
+                error=f"utterance of {len(utterance)} characters; at most {MAX_UTTERANCE_CHARS}",
+            )
+        request = understand(utterance)
+        handler = getattr(self, f"_on_{request.intent}")
+        turn: Turn = handler(utterance, request)
+        return turn
+
+    def _on_help(self, utterance: str, _: Request) -> Turn:
+        return self._turn(utterance, "help", replies.HELP)
+
+    def _on_quit(self, utterance: str, _: Request) -> Turn:
+        self.finished = True
+        return self._turn(utterance, "quit", "Goodbye. I keep what I learned.")
+
+    def _on_unknown(self, utterance: str, _: Request) -> Turn:
+        return self._turn(
+            utterance,
+            "unknown",
+            "I did not understand that. Say 'help' to hear what I understand.",
+        )
+
+    def _on_edit(self, utterance: str, request: Request) -> Turn:
+        scene = request.argument or ""
+        self.set_frame(demo_frame(scene))
+        return self._turn(
+            utterance,
+            "edit",
+            f"The demo table now shows the paper's scene {scene}: "
+            f"{replies.features_text(list(self.world.individual.items())) or 'no features'}.",
+            scene=self.world.individual,
+        )
+
+    def _on_teach(self, utterance: str, request: Request) -> Turn:
+        name = _checked_name(request.name or "")
+        individual = self.world.individual
+        if not individual:
+            return self._turn(
+                utterance,
+                "teach",
+                "I see no typed objects in any relation here, so there is nothing to learn. "
+                "Show me a scene with related objects first.",
+                scene=individual,
+            )
+        existing = self._existing(name)
+        if existing is not None:
+            return self._reteach(utterance, existing)
+        learned = self.memory.learn(name, individual)  # returns only once committed
+        also = [
+            replies.graded(m.name, m.degree)
+            for m in self._matches()
+            if m.name != name and m.degree >= self.memory.settings.threshold
+        ]
+        reply = (
+            f"I learned {name!r} from {replies.features_text(list(learned.example.items()))}."
+        )
+        if also:
+            reply += f" It also counts as {replies.joined(also)}."
+        return self._turn(utterance, "teach", reply, scene=individual, learned=name)
+
+    def _reteach(self, utterance: str, name: str) -> Turn:
+        degree = self._degrees().get(name, 0.0)
+        if degree >= self.memory.settings.threshold:
+            reply = f"I already know this as {replies.graded(name, degree)}; nothing to change."
+        else:
+            reply = (
+                f"I already know a different {name!r}: this scene matches it only "
+                f"{replies.degree_word(degree)} ({replies.degree_text(degree)}). "
+                f"Give this one another name, or say 'forget {name}' first."
+            )
+        return self._turn(utterance, "teach", reply, scene=self.world.individual)
+
+    def _on_recognise(self, utterance: str, _: Request) -> Turn:
+        individual = self.world.individual
+        matches = self._matches()
+        return self._turn(
+            utterance,
+            "recognise",
+            self._recognition_reply(matches),
+            scene=individual,
+            matches=tuple(matches),
+        )
+
+    def _recognition_reply(self, matches: list[Match]) -> str:
+        if not self.memory.names():
+            return "I don't know any scenes yet. What is this? Say 'this is a ...' to teach me."
+        if not self.world.individual:
+            return "I see no typed objects in any relation here, so I cannot recognise a scene."
+        threshold = self.memory.settings.threshold
+        sure = [replies.graded(m.name, m.degree) for m in matches if m.degree >= threshold]
+        like = [replies.graded(m.name, m.degree) for m in matches if m.degree < threshold]
+        if sure:
+            reply = f"This is {replies.joined(sure)}."
+            return reply + (f" It is also like {replies.joined(like)}." if like else "")
+        if like:
+            return (
+                f"I don't recognise this scene. It is most like {replies.joined(like[:3])}. "
+                "What is it? Say 'this is a ...' to teach me."
+            )
+        return "I don't know this scene. What is it? Say 'this is a ...' to teach me."
+
+    def _on_list(self, utterance: str, _: Request) -> Turn:
+        names = self.memory.names()
+        edges = tuple(
+            Subsumption(sub, sup, degree)
+            for (sub, sup), degree in sorted(
+                self.memory.hierarchy.items(), key=lambda item: (-item[1], item[0])
+            )
+        )
+        if not names:
+            reply = "I don't know any scenes yet. Show me one and say 'this is a ...'."
+        else:
+            reply = f"I know {len(names)} scene{'s' if len(names) != 1 else ''}: "
+            reply += replies.joined(list(names)) + "."
+            if edges:
+                reply += " " + " ".join(
+                    f"{e.sub} is a kind of {replies.graded(e.sup, e.degree)}." for e in edges
+                )
+        return self._turn(utterance, "list", reply, scenes=names, hierarchy=edges)
+
+    def _on_forget(self, utterance: str, request: Request) -> Turn:
+        name = request.name or ""
+        try:
+            stored = self.memory.forget(name)
+        except UnknownSceneError:
+            return self._turn(utterance, "forget", self._unknown_name_reply(name))
+        return self._turn(utterance, "forget", f"I forgot {stored!r}.")
+
+    # -- helpers -------------------------------------------------------------------------
+    def _unknown_name_reply(self, name: str) -> str:
+        from rapidfuzz import fuzz, process  # noqa: PLC0415 - only needed on this path
+
+        known = self.memory.names()
+        if not known:
+            return f"I don't know a scene called {name!r}; I know no scenes yet."
+        best = process.extractOne(name, known, scorer=fuzz.WRatio, processor=str.casefold)
+        if best is not None and best[1] >= 80:
+            return f"I don't know a scene called {name!r}. Did you mean {best[0]!r}?"
+        return f"I don't know a scene called {name!r}. I know {replies.joined(list(known))}."
+
+    def _existing(self, name: str) -> str | None:
+        try:
+            return self.memory.resolve(name)
+        except UnknownSceneError:
+            return None
+
+    def _degrees(self) -> dict[str, float]:
+        table = self.memory.table
+        degrees = recognition_degrees(table, self.world.individual)
+        return {name: float(d) for name, d in zip(table.names, degrees, strict=True)}
+
+    def _matches(self) -> list[Match]:
+        table = self.memory.table
+        degrees = recognition_degrees(table, self.world.individual)
+        return [Match(name, degree) for name, degree in ranked(table.names, degrees)]
+
+    def _turn(
+        self,
+        user: str,
+        intent: str,
+        reply: str,
+        *,
+        scene: SceneIndividual | None = None,
+        matches: tuple[Match, ...] | None = None,
+        learned: str | None = None,
+        scenes: tuple[str, ...] | None = None,
+        hierarchy: tuple[Subsumption, ...] | None = None,
+        error: str | None = None,
+    ) -> Turn:
+        return Turn(
+            number=self.turns,
+            user=user,
+            intent=intent,
+            reply=reply,
+            ms=0.0,
+            scene=scene,
+            matches=matches,
+            learned=learned,
+            scenes=scenes,
+            hierarchy=hierarchy,
+            error=error,
+        )
+
+    def _notify(self, turn: Turn) -> None:
+        if not self._observers:
+            return
+        event = TurnEvent(
+            turn=turn,
+            world=self.world,
+            classes={n: s.scene_class for n, s in self.memory.scenes().items()},
+            hierarchy=self.memory.hierarchy,
+            degrees=self._degrees(),
+        )
+        for observer in list(self._observers):
+            try:
+                observer(event)
+            except Exception as error:  # noqa: BLE001 - an observer must never end a conversation
+                self._observers.remove(observer)
+                print(f"scenechat: an observer failed and was turned off: {error}", file=sys.stderr)
+
+
+def _checked_name(name: str) -> str:
+    if not name:
+        raise SceneNameError("a scene needs a name: say 'this is a NAME'")
+    if len(name) > MAX_NAME_CHARS:
+        raise SceneNameError(f"a scene name may have at most {MAX_NAME_CHARS} characters")
+    if any(not ch.isprintable() for ch in name):
+        raise SceneNameError("a scene name may not contain control characters")
+    return name

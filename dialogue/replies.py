@@ -1,0 +1,55 @@
+"""How the robot words degrees and names: one place, so every reply reads the same way.
+
+Degrees are shown with two decimals everywhere (the JSON output keeps full precision), each
+with a word: definitely (from .97), mostly (from .7), somewhat (from .4), slightly (above 0).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+_WORDS: tuple[tuple[float, str], ...] = (
+    (0.97, "definitely"),
+    (0.7, "mostly"),
+    (0.4, "somewhat"),
+    (0.0, "slightly"),
+)
+
+
+def degree_text(degree: float) -> str:
+    """`0.80`: the one way a degree is written in a reply."""
+    return f"{degree:.2f}"
+
+
+def degree_word(degree: float) -> str:
+    for floor, word in _WORDS:
+        if degree >= floor and degree > 0.0:
+            return word
+    return "not at all"
+
+
+def graded(name: str, degree: float) -> str:
+    """`Scene2 (mostly, 0.67)`."""
+    return f"{name} ({degree_word(degree)}, {degree_text(degree)})"
+
+
+def joined(items: Sequence[str]) -> str:
+    """`a`, `a and b`, `a, b and c`."""
+    if len(items) <= 1:
+        return "".join(items)
+    return ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def features_text(counts: Sequence[tuple[str, float]]) -> str:
+    """`hasBookRight 1.20, hasCupRight 0.50`."""
+    return ", ".join(f"{name} {degree_text(value)}" for name, value in counts)
+
+
+HELP = """I understand:
+  this is a NAME / call this a NAME      learn the scene in front of me as NAME
+  what does this look like? / what is this?   recognise it against what I know
+  what do you know?                      list the scenes I learned and how they relate
+  forget NAME                            forget a scene
+  show scene 1 / 2 / 3                   switch the demo table to one of the paper's scenes
+  help                                   this text
+  quit                                   end the conversation"""

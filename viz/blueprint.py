@@ -1,0 +1,24 @@
+"""The default layout a recording opens with: world, hierarchy, dialogue and degrees."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from viz import paths
+
+
+def default_blueprint() -> Any:
+    import rerun.blueprint as rrb  # noqa: PLC0415 - rerun is imported only once recording starts
+
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(name="Table", origin="/world"),
+            rrb.Vertical(
+                rrb.GraphView(name="Scene hierarchy", origin=paths.HIERARCHY),
+                rrb.TimeSeriesView(name="Recognition degrees", origin=paths.RECOGNITION),
+            ),
+            rrb.TextLogView(name="Dialogue", origin=paths.DIALOGUE),
+            column_shares=[2, 2, 1.5],
+        ),
+        collapse_panels=True,
+    )

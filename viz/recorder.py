@@ -1,0 +1,117 @@
+"""The recording observer: streams every finished turn to a Rerun recording (.rrd).
+
+rerun takes about a second to import, so the recorder starts it on a background thread while the
+person reads the first prompt; each turn then waits only for its own data to be logged and
+flushed, so a killed session leaves every finished turn readable. Any failure (an unwritable
+path, a full disk, a rerun error) is reported once on stderr and the recorder turns itself off:
+the conversation goes on without it.
+"""
+
+from __future__ import annotations
+
+import queue
+import sys
+import threading
+import uuid
+from pathlib import Path
+from typing import Any
+
+from dialogue.turn import TurnEvent
+from viz import paths
+from viz.blueprint import default_blueprint
+from viz.turn_logging import log_turn
+
+TURN_TIMEOUT_S = 30.0
+"""How long a turn waits for its data to reach the file before the recorder gives up."""
+
+
+class Recorder:
+    """Observer of turns that writes them to `path` (or streams to a viewer at `connect_url`)."""
+
+    def __init__(
+        self, path: Path | None, *, connect_url: str | None = None, strict: bool = False
+    ) -> None:
+        self.path = path
+        self.connect_url = connect_url
+        self.strict = strict
+        self.failed: str | None = None
+        self._events: queue.Queue[tuple[TurnEvent | None, threading.Event]] = queue.Queue()
+        self._worker = threading.Thread(target=self._run, name="scenechat-recorder", daemon=True)
+        self._worker.start()
+
+    def __call__(self, event: TurnEvent) -> None:
+        """Log one turn and return once it is flushed (or the recorder has failed)."""
+        if self.failed is not None:
+            return
+        done = threading.Event()
+        self._events.put((event, done))
+        done.wait(TURN_TIMEOUT_S)
+
+    def close(self) -> None:
+        """Finish the file (its footer) and stop the worker."""
+        done = threading.Event()
+        self._events.put((None, done))
+        self._worker.join(TURN_TIMEOUT_S)
+
+    # -- worker --------------------------------------------------------------------------
+    def _run(self) -> None:
+        rr, rec = self._start()
+        while True:
+            event, done = self._events.get()
+            try:
+                if event is None:
+                    self._finish(rec)
+                    return
+                if rec is not None and self.failed is None:
+                    self._guarded(lambda e=event: self._log(rr, rec, e))
+            finally:
+                done.set()
+
+    def _start(self) -> tuple[Any, Any]:
+        result: list[Any] = [None, None]
+
+        def start() -> None:
+            import rerun as rr  # noqa: PLC0415 - the slow import, off the start-up path
+
+            rr.set_strict_mode(self.strict)
+            rec = rr.RecordingStream(paths.APPLICATION_ID, recording_id=uuid.uuid4())
+            if self.connect_url is not None:
+                rec.connect_grpc(self.connect_url, default_blueprint=default_blueprint())
+            elif self.path is not None:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+                rec.save(self.path, default_blueprint=default_blueprint())
+            result[:] = [rr, rec]
+
+        self._guarded(start)
+        return result[0], result[1]
+
+    def _log(self, rr: Any, rec: Any, event: TurnEvent) -> None:
+        log_turn(rr, rec, event)
+        rec.flush(timeout_sec=TURN_TIMEOUT_S)
+
+    def _finish(self, rec: Any) -> None:
+        if rec is not None and self.failed is None:
+            self._guarded(lambda: (rec.flush(timeout_sec=TURN_TIMEOUT_S), rec.disconnect()))
+
+    def _guarded(self, action: Any) -> None:
+        try:
+            action()
+        except Exception as error:  # noqa: BLE001 - a recording failure must not end the chat
+            self._fail(error)
+
+    def _fail(self, error: BaseException) -> None:
+        if self.failed is None:
+            self.failed = str(error) or type(error).__name__
+            where = self.connect_url or str(self.path)
+            print(
+                f"scenechat: recording to {where} stopped ({self.failed}); "
+                "the conversation goes on without it",
+                file=sys.stderr,
+            )
+
+
+def open_recorder(
+    path: Path | None, *, connect_url: str | None = None, strict: bool = False
+) -> Recorder:
+    """The entry point the command line finds through the `scenechat.viz` plugin group."""
+    return Recorder(path, connect_url=connect_url, strict=strict)
