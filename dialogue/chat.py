@@ -14,7 +14,9 @@ PROMPT = "you> "
 
 def greeting(manager: DialogueManager, *, percepts: str) -> str:
     known = len(manager.memory.names())
-    memory = f"I remember {known} scene{'s' if known != 1 else ''}" if known else "I know no scenes yet"
+    memory = (
+        f"I remember {known} scene{'s' if known != 1 else ''}" if known else "I know no scenes yet"
+    )
     return (
         f"scenechat: I am looking at {percepts}. {memory}.\n"
         "Say 'help' for what I understand, 'quit' (or Ctrl-D) to leave."

@@ -119,7 +119,9 @@ def _recorder(options: argparse.Namespace) -> hooks.Recording | None:
 def _percepts(option: str | None) -> tuple[Frame, str]:
     """The starting percepts and how to name them to the person."""
     if option is None:
-        return demo_frame(DEFAULT_DEMO_SCENE), f"the demo table (the paper's scene {DEFAULT_DEMO_SCENE})"
+        return demo_frame(
+            DEFAULT_DEMO_SCENE
+        ), f"the demo table (the paper's scene {DEFAULT_DEMO_SCENE})"
     if option == "-":
         return parse_frame_text(sys.stdin.read(), source="<stdin>"), "the frame from standard input"
     return load_frame(Path(option)), f"the frame in {option}"
@@ -164,13 +166,16 @@ def _parser() -> argparse.ArgumentParser:
     shared = argparse.ArgumentParser(add_help=False)
     shared.add_argument("--percepts", metavar="PATH", help="a JSON frame file, or - for stdin")
     shared.add_argument(
-        "--memory", metavar="PATH", help=f"learned scenes (default {paths.default_memory()}; "
-        f"{IN_MEMORY} keeps nothing)"
+        "--memory",
+        metavar="PATH",
+        help=f"learned scenes (default {paths.default_memory()}; {IN_MEMORY} keeps nothing)",
     )
     shared.add_argument("--record", metavar="PATH.rrd", help="write the session's recording here")
     shared.add_argument("--no-record", action="store_true", help="write no recording")
     shared.add_argument("--fuzziness", type=_unit_interval, metavar="PHI", help="phi, default 0.5")
-    shared.add_argument("--threshold", type=_unit_interval, metavar="THETA", help="theta, default 0.97")
+    shared.add_argument(
+        "--threshold", type=_unit_interval, metavar="THETA", help="theta, default 0.97"
+    )
     shared.add_argument("--json", action="store_true", help="print one JSON object per turn")
     chat_parser = commands.add_parser("chat", parents=[shared], help="talk to the robot")
     chat_parser.add_argument("--connect", metavar="URL", help="stream to a running rerun viewer")

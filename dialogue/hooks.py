@@ -40,5 +40,4 @@ def plugin(name: str) -> Callable[..., object] | None:
 
 
 def recorder_factory() -> RecorderFactory | None:
-    factory = plugin("recorder")
-    return factory  # type: ignore[return-value]
+    return plugin("recorder")  # type: ignore[return-value]

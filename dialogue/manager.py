@@ -19,7 +19,7 @@ from dialogue.memory import SceneMemory
 from dialogue.turn import Match, Subsumption, Turn, TurnEvent
 from dialogue.understanding import MAX_NAME_CHARS, MAX_UTTERANCE_CHARS, Request, understand
 from grounding import Frame, GroundedScene, demo_frame, ground
-from reasoner import SceneIndividual, ScenechatError, ranked, recognition_degrees
+from reasoner import ScenechatError, SceneIndividual, ranked, recognition_degrees
 
 Observer = Callable[[TurnEvent], None]
 
@@ -120,9 +120,7 @@ class DialogueManager:
             for m in self._matches()
             if m.name != name and m.degree >= self.memory.settings.threshold
         ]
-        reply = (
-            f"I learned {name!r} from {replies.features_text(list(learned.example.items()))}."
-        )
+        reply = f"I learned {name!r} from {replies.features_text(list(learned.example.items()))}."
         if also:
             reply += f" It also counts as {replies.joined(also)}."
         return self._turn(utterance, "teach", reply, scene=individual, learned=name)

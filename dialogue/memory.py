@@ -99,6 +99,8 @@ class SceneMemory:
         self.settings = self.stored_settings
         self._ids: dict[str, int] = {}
         self._scenes: dict[str, LearnedScene] = {}
+        self._table = ClassTable.empty()
+        self._hierarchy = Hierarchy()
         self._load()
 
     @classmethod

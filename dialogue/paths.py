@@ -1,9 +1,9 @@
 """Where scenechat keeps things by default.
 
-    $SCENECHAT_HOME, else $XDG_DATA_HOME/scenechat, else ~/.local/share/scenechat
-        memory.sqlite          learned scenes (--memory PATH chooses another)
-        recordings/*.rrd       one recording per session (--record PATH, --no-record)
-        history                the chat's input history
+$SCENECHAT_HOME, else $XDG_DATA_HOME/scenechat, else ~/.local/share/scenechat
+    memory.sqlite          learned scenes (--memory PATH chooses another)
+    recordings/*.rrd       one recording per session (--record PATH, --no-record)
+    history                the chat's input history
 """
 
 from __future__ import annotations

@@ -65,7 +65,7 @@ def normalise(text: str) -> str:
 
 def clean_name(raw: str) -> str:
     """A scene name as the person wrote it, without quotes or white space at its ends."""
-    return re.sub(r"\s+", " ", raw).strip().strip("\"'`“”‘’").strip()
+    return re.sub(r"\s+", " ", raw).strip().strip("\"'`\u201c\u201d\u2018\u2019").strip()
 
 
 def understand(text: str) -> Request:

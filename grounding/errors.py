@@ -10,4 +10,4 @@ class GroundingError(ScenechatError):
 
 
 class FrameError(GroundingError, ValueError):
-    """A percept frame is malformed; the message names the frame, the field and what was expected."""
+    """A malformed percept frame; the message names the frame, the field and what was expected."""

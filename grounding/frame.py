@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -145,7 +145,9 @@ def _is_json(value: object) -> bool:
     return True
 
 
-def _check_keys(data: Mapping[str, object], allowed: frozenset[str], where: _Where, field: str) -> None:
+def _check_keys(
+    data: Mapping[str, object], allowed: frozenset[str], where: _Where, field: str
+) -> None:
     unknown = sorted(str(k) for k in data if k not in allowed)
     if unknown:
         prefix = f"{field}." if field else ""
@@ -164,7 +166,9 @@ def _objects(value: object, where: _Where, *, geometry_needed: bool) -> tuple[Pe
     for index, item in enumerate(value):
         perceived = _object(item, where, f"objects[{index}]", geometry_needed=geometry_needed)
         if perceived.id in seen:
-            raise where.error(f"objects[{index}].id", "an id not used by another object", perceived.id)
+            raise where.error(
+                f"objects[{index}].id", "an id not used by another object", perceived.id
+            )
         seen.add(perceived.id)
         objects.append(perceived)
     return tuple(objects)
@@ -199,19 +203,23 @@ def _types(value: object, where: _Where, field: str) -> tuple[tuple[str, float],
 
 
 def _degree(value: object, where: _Where, field: str) -> float:
-    if not _is_number(value) or not 0.0 <= float(value) <= 1.0:  # type: ignore[arg-type]
+    number = _number(value)
+    if number is None or not 0.0 <= number <= 1.0:
         raise where.error(field, "a degree in [0, 1]", value)
-    return float(value)  # type: ignore[arg-type]
+    return number
 
 
 def _vector(value: object, where: _Where, field: str, *, positive: bool) -> Vector3:
-    ok = isinstance(value, Sequence) and not isinstance(value, str) and len(value) == 3
-    if ok and all(_is_number(v) for v in value):  # type: ignore[union-attr]
-        x, y, z = (float(v) for v in value)  # type: ignore[union-attr]
-        if not positive or min(x, y, z) > 0.0:
-            return (x, y, z)
-    what = "three positive numbers [dx, dy, dz] in metres" if positive else (
-        "three numbers [x, y, z] in metres (needed when the frame has no 'relations')"
+    if isinstance(value, list | tuple) and len(value) == 3:
+        numbers = [_number(v) for v in value]
+        if None not in numbers:
+            x, y, z = (float(n or 0.0) for n in numbers)
+            if not positive or min(x, y, z) > 0.0:
+                return (x, y, z)
+    what = (
+        "three positive numbers [dx, dy, dz] in metres"
+        if positive
+        else "three numbers [x, y, z] in metres (needed when the frame has no 'relations')"
     )
     raise where.error(field, what, value)
 
@@ -250,10 +258,12 @@ def _relation(item: object, where: _Where, field: str, ids: set[str]) -> GivenRe
     return GivenRelation(relation=str(word), reference=ends[0], target=ends[1], degree=degree)
 
 
-def _is_number(value: object) -> bool:
+def _number(value: object) -> float | None:
+    """The value as a finite float, or None for anything else (bools and huge integers too)."""
     if not isinstance(value, int | float) or isinstance(value, bool):
-        return False
+        return None
     try:
-        return math.isfinite(float(value))
+        number = float(value)
     except OverflowError:  # an integer too large for a float
-        return False
+        return None
+    return number if math.isfinite(number) else None

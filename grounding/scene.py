@@ -22,7 +22,7 @@ FloatArray = npt.NDArray[np.float64]
 
 @dataclass(frozen=True, slots=True)
 class RelationDegree:
-    """"`target` is `relation` of `reference`" holds to `degree` (> 0)."""
+    """ "`target` is `relation` of `reference`" holds to `degree` (> 0)."""
 
     relation: str
     reference: str

@@ -6,7 +6,8 @@ surface is what this module exports; everything else is implementation.
 - M1: `scene_individual` / `sigma_counts` (the paper's equation 2) -> `SceneIndividual`
 - M2: `learn_class` (increasing shoulders, fuzziness phi) or `SceneClass.of` (explicit shoulders)
 - recognition: `ClassTable`, `recognition_degrees`, `ranked` (min t-norm; threshold theta)
-- hierarchy: `subsumption_degree`, `Hierarchy`, `extended`, `hierarchy_of` (Lukasiewicz, closed form)
+- hierarchy: `subsumption_degree`, `Hierarchy`, `extended`, `hierarchy_of` (Lukasiewicz, closed
+  form)
 """
 
 from reasoner.class_table import ClassTable, ranked, recognition_degrees

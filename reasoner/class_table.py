@@ -78,7 +78,8 @@ def recognition_degrees(table: ClassTable, individual: SceneIndividual) -> Float
     if len(table) == 0:
         return np.zeros(0)
     values = shoulder_values(table.lower, table.upper, table.values_of(individual)[None, :])
-    return np.where(table.mask, values, 1.0).min(axis=1, initial=1.0)
+    degrees: FloatArray = np.where(table.mask, values, 1.0).min(axis=1, initial=1.0)
+    return degrees
 
 
 def ranked(names: Sequence[str], degrees: FloatArray) -> list[tuple[str, float]]:

@@ -15,7 +15,7 @@ from reasoner.subsumption import subsumptions_of
 Pair = tuple[str, str]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # equality is Mapping's: equal to any equal mapping
 class Hierarchy(Mapping[Pair, float]):
     """An immutable mapping (sub, sup) -> deg(sub ⊑ sup) > 0, sub != sup."""
 

@@ -18,7 +18,7 @@ def feature_name(type_name: str, relation_label: str) -> str:
     return f"has{type_name}{relation_label}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # equality is Mapping's: equal to any equal mapping
 class SceneIndividual(Mapping[str, float]):
     """An immutable mapping feature -> positive sigma count."""
 

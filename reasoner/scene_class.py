@@ -20,7 +20,7 @@ DEFAULT_FUZZINESS = 0.5
 """phi of the paper's 2017 experiments; fuzzy_sit later used 0.4 and 0.7."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # equality is Mapping's: equal to any equal mapping
 class SceneClass(Mapping[str, Shoulder]):
     """An immutable mapping feature -> shoulder, sorted by feature name."""
 

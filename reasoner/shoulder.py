@@ -36,8 +36,7 @@ class Shoulder:
             )
         if not 0.0 <= self.lower <= self.upper:
             raise ShoulderError(
-                "a shoulder needs 0 <= lower <= upper, "
-                f"got lower={self.lower}, upper={self.upper}"
+                f"a shoulder needs 0 <= lower <= upper, got lower={self.lower}, upper={self.upper}"
             )
 
     def __call__(self, value: float) -> float:

@@ -36,7 +36,8 @@ def shoulder_gap(
         limit(sup_lower, sup_upper, points) - limit(sub_lower, sub_upper, points)
         for limit in (shoulder_values, shoulder_left_limits, shoulder_right_limits)
     ]
-    return np.minimum(np.min(np.stack(gaps), axis=(0, 1)), 0.0)
+    gap: FloatArray = np.minimum(np.min(np.stack(gaps), axis=(0, 1)), 0.0)
+    return gap
 
 
 def subsumption_degrees(

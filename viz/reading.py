@@ -55,6 +55,10 @@ def transcript(recording: Path) -> list[tuple[int, str, str]]:
     """(turn, level, text) of every dialogue line."""
     rows = entity_rows(recording, paths.DIALOGUE, ("TextLog:text", "TextLog:level"))
     return [
-        (row.turn, (row.values["TextLog:level"] or [""])[0], (row.values["TextLog:text"] or [""])[0])
+        (
+            row.turn,
+            (row.values["TextLog:level"] or [""])[0],
+            (row.values["TextLog:text"] or [""])[0],
+        )
         for row in rows
     ]

@@ -95,7 +95,9 @@ def _log_knowledge(rr: Any, rec: Any, event: TurnEvent) -> None:
         part = rr.escape_entity_path_part(learned)
         rec.log(
             f"{paths.CLASSES}/{part}",
-            rr.TextDocument(class_markdown(learned, event.classes[learned]), media_type="text/markdown"),
+            rr.TextDocument(
+                class_markdown(learned, event.classes[learned]), media_type="text/markdown"
+            ),
         )
 
 

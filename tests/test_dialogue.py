@@ -1,0 +1,161 @@
+"""The dialogue manager: each intent, in the words a person would use."""
+
+from __future__ import annotations
+
+import pytest
+
+from dialogue import IN_MEMORY, DialogueManager, SceneMemory, TurnEvent, understand
+from grounding import demo_frame, parse_frame
+
+
+@pytest.fixture
+def manager() -> DialogueManager:
+    return DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
+
+
+@pytest.mark.parametrize(
+    ("utterance", "intent", "name"),
+    [
+        ("this is a reading desk", "teach", "reading desk"),
+        ("This is the Reading Desk.", "teach", "Reading Desk"),
+        ("call this a breakfast table", "teach", "breakfast table"),
+        ("remember this as 'kitchen'", "teach", "kitchen"),
+        ("what does this look like?", "recognise", None),
+        ("What is this?", "recognise", None),
+        ("what do you know?", "list", None),
+        ("forget the desk", "forget", "desk"),
+        ("help", "help", None),
+        ("quit", "quit", None),
+        ("show scene 3", "edit", None),
+        ("make me a sandwich", "unknown", None),
+    ],
+)
+def test_utterances_are_understood(utterance: str, intent: str, name: str | None) -> None:
+    request = understand(utterance)
+    assert (request.intent, request.name) == (intent, name)
+
+
+def test_teaching_then_recognising(manager: DialogueManager) -> None:
+    taught = manager.handle("this is a reading desk")
+    assert taught.intent == "teach"
+    assert taught.learned == "reading desk"
+    assert "hasBookRight 1.20, hasCupRight 0.50" in taught.reply
+    seen = manager.handle("what does this look like?")
+    assert seen.matches is not None
+    assert [(m.name, m.degree) for m in seen.matches] == [("reading desk", 1.0)]
+    assert "This is reading desk (definitely, 1.00)." in seen.reply
+    assert seen.scene == {"hasBookRight": 1.2, "hasCupRight": 0.5}
+
+
+def test_recognising_with_nothing_learned_offers_to_learn(manager: DialogueManager) -> None:
+    reply = manager.handle("what is this?").reply
+    assert "I don't know any scenes yet" in reply
+    assert "this is a" in reply
+
+
+def test_an_unrecognised_scene_names_the_closest_and_asks(manager: DialogueManager) -> None:
+    manager.handle("this is a reading desk")  # S2
+    manager.set_frame(demo_frame("S3"))
+    reply = manager.handle("what is this?").reply
+    assert reply.startswith(
+        "I don't recognise this scene. It is most like reading desk (somewhat, 0.67)."
+    )
+    assert "What is it?" in reply
+
+
+def test_teaching_an_existing_name_for_a_different_scene_changes_nothing(
+    manager: DialogueManager,
+) -> None:
+    manager.handle("this is a reading desk")  # S2
+    manager.set_frame(demo_frame("S1"))
+    turn = manager.handle("this is a reading desk")
+    assert turn.learned is None
+    assert "I already know a different 'reading desk'" in turn.reply
+    assert manager.memory.scenes()["reading desk"].example == {
+        "hasBookRight": 1.2,
+        "hasCupRight": 0.5,
+    }
+
+
+def test_a_scene_without_features_is_not_learned(manager: DialogueManager) -> None:
+    manager.set_frame(parse_frame({"objects": [], "relations": []}, source="t"))
+    turn = manager.handle("this is an empty table")
+    assert turn.learned is None
+    assert manager.memory.names() == ()
+    assert "nothing to learn" in turn.reply
+
+
+def test_listing_gives_names_and_every_positive_pair(manager: DialogueManager) -> None:
+    for scene, name in (("S1", "Scene1"), ("S2", "Scene2"), ("S3", "Scene3")):
+        manager.set_frame(demo_frame(scene))
+        manager.handle(f"this is {name}")
+    turn = manager.handle("what do you know?")
+    assert turn.scenes == ("Scene1", "Scene2", "Scene3")
+    assert turn.hierarchy is not None
+    pairs = {(s.sub, s.sup): s.degree for s in turn.hierarchy}
+    assert pairs == pytest.approx(
+        {
+            ("Scene2", "Scene1"): 1,
+            ("Scene3", "Scene1"): 1,
+            ("Scene2", "Scene3"): 3 / 7,
+            ("Scene3", "Scene2"): 2 / 3,
+        }
+    )
+
+
+def test_forgetting_a_misspelt_name_asks_instead_of_guessing(manager: DialogueManager) -> None:
+    manager.handle("this is a reading desk")
+    turn = manager.handle("forget the reading dsk")
+    assert "Did you mean 'reading desk'?" in turn.reply
+    assert manager.memory.names() == ("reading desk",)
+    assert "I forgot 'reading desk'" in manager.handle("forget the reading desk").reply
+    assert manager.memory.names() == ()
+
+
+def test_switching_the_demo_table(manager: DialogueManager) -> None:
+    turn = manager.handle("show scene 1")
+    assert turn.intent == "edit"
+    assert turn.scene == {"hasBookRight": 0.8}
+
+
+def test_bad_names_are_errors_that_change_nothing(manager: DialogueManager) -> None:
+    turn = manager.handle("this is a " + "x" * 200)
+    assert turn.intent == "error"
+    assert turn.error is not None
+    assert "at most 80 characters" in turn.error
+    assert manager.memory.names() == ()
+
+
+def test_a_huge_utterance_is_refused_politely(manager: DialogueManager) -> None:
+    turn = manager.handle("this is " + "a" * 1_000_000)
+    assert turn.intent == "error"
+    assert manager.memory.names() == ()
+
+
+def test_turns_are_numbered_and_timed(manager: DialogueManager) -> None:
+    first, second = manager.handle("help"), manager.handle("what is this?")
+    assert (first.number, second.number) == (1, 2)
+    assert 0.0 < second.ms < 1000.0
+
+
+def test_a_failing_observer_is_dropped_and_the_conversation_goes_on(
+    manager: DialogueManager, capsys: pytest.CaptureFixture[str]
+) -> None:
+    seen: list[TurnEvent] = []
+
+    def broken(_: TurnEvent) -> None:
+        raise OSError("disk full")
+
+    manager.observe(broken)
+    manager.observe(seen.append)
+    manager.handle("help")
+    manager.handle("this is a desk")
+    assert len(seen) == 2
+    assert seen[1].degrees == {"desk": 1.0}
+    assert capsys.readouterr().err.count("disk full") == 1
+
+
+def test_quitting_ends_the_conversation(manager: DialogueManager) -> None:
+    assert not manager.finished
+    manager.handle("bye")
+    assert manager.finished

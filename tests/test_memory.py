@@ -1,0 +1,146 @@
+"""The SQLite memory: durable, exact after reopening, and never touching a file it does not own."""
+
+from __future__ import annotations
+
+import hashlib
+import sqlite3
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from dialogue import IN_MEMORY, MemoryFileError, SceneMemory, UnknownSceneError
+from reasoner import SceneIndividual
+
+S1 = SceneIndividual.of({"hasBookRight": 0.8})
+S2 = SceneIndividual.of({"hasBookRight": 1.2, "hasCupRight": 0.5})
+S3 = SceneIndividual.of({"hasBookRight": 1.0, "hasCupRight": 0.7})
+
+
+def digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def taught(path: Path | str) -> SceneMemory:
+    memory = SceneMemory.open(path)
+    for name, scene in (("Scene1", S1), ("Scene2", S2), ("Scene3", S3)):
+        memory.learn(name, scene)
+    return memory
+
+
+def test_learned_scenes_and_hierarchy_survive_reopening(tmp_path: Path) -> None:
+    path = tmp_path / "memory.sqlite"
+    taught(path).close()
+    memory = SceneMemory.open(path)
+    assert memory.names() == ("Scene1", "Scene2", "Scene3")
+    assert memory.scenes()["Scene2"].example == S2
+    shoulder = memory.scenes()["Scene2"].scene_class["hasBookRight"]
+    assert (shoulder.lower, shoulder.upper) == pytest.approx((0.6, 1.2))
+    assert dict(memory.hierarchy) == pytest.approx(
+        {
+            ("Scene2", "Scene1"): 1.0,
+            ("Scene3", "Scene1"): 1.0,
+            ("Scene2", "Scene3"): 3 / 7,
+            ("Scene3", "Scene2"): 2 / 3,
+        }
+    )
+
+
+def test_a_learned_scene_is_committed_before_learn_returns(tmp_path: Path) -> None:
+    """Another connection sees it at once, and a process killed right after keeps it."""
+    path = tmp_path / "memory.sqlite"
+    program = (
+        "import os, sys\n"
+        "from dialogue import SceneMemory\n"
+        "from reasoner import SceneIndividual\n"
+        f"m = SceneMemory.open({str(path)!r})\n"
+        "m.learn('desk', SceneIndividual.of({'hasBookRight': 0.8}))\n"
+        "os.kill(os.getpid(), 9)\n"
+    )
+    subprocess.run([sys.executable, "-c", program], check=False)
+    with sqlite3.connect(path) as check:
+        assert check.execute("SELECT name FROM scenes").fetchall() == [("desk",)]
+    assert SceneMemory.open(path).names() == ("desk",)
+
+
+def test_forgetting_removes_the_scene_and_its_hierarchy_pairs(tmp_path: Path) -> None:
+    path = tmp_path / "memory.sqlite"
+    memory = taught(path)
+    assert memory.forget("scene2") == "Scene2"
+    assert dict(memory.hierarchy) == {("Scene3", "Scene1"): 1.0}
+    memory.close()
+    reopened = SceneMemory.open(path)
+    assert reopened.names() == ("Scene1", "Scene3")
+    assert dict(reopened.hierarchy) == {("Scene3", "Scene1"): 1.0}
+    with pytest.raises(UnknownSceneError):
+        reopened.forget("Scene2")
+
+
+def test_names_are_unique_regardless_of_case(tmp_path: Path) -> None:
+    memory = taught(tmp_path / "m.sqlite")
+    assert memory.resolve("SCENE1") == "Scene1"
+
+
+def test_opening_an_existing_memory_writes_nothing(tmp_path: Path) -> None:
+    path = tmp_path / "memory.sqlite"
+    taught(path).close()
+    before = digest(path)
+    memory = SceneMemory.open(path, fuzziness=0.3, threshold=0.9)
+    assert memory.overridden() == [
+        "fuzziness 0.3 for this session (the memory stores 0.5)",
+        "threshold 0.9 for this session (the memory stores 0.97)",
+    ]
+    memory.close()
+    assert digest(path) == before
+
+
+@pytest.mark.parametrize(
+    ("content", "fragment"),
+    [
+        (b"hello, I am a text file\n", "not an SQLite file"),
+        (b"SQLite format 3\x00" + b"\x00" * 200, "damaged or not a scenechat memory"),
+    ],
+)
+def test_a_foreign_or_corrupt_file_is_refused_and_left_untouched(
+    tmp_path: Path, content: bytes, fragment: str
+) -> None:
+    path = tmp_path / "notes.sqlite"
+    path.write_bytes(content)
+    with pytest.raises(MemoryFileError, match=fragment):
+        SceneMemory.open(path)
+    assert path.read_bytes() == content
+
+
+def test_another_programs_sqlite_file_is_refused_and_left_untouched(tmp_path: Path) -> None:
+    path = tmp_path / "other.db"
+    with sqlite3.connect(path) as other:
+        other.execute("CREATE TABLE t (x)")
+    before = digest(path)
+    with pytest.raises(MemoryFileError, match="another program"):
+        SceneMemory.open(path)
+    assert digest(path) == before
+
+
+def test_a_directory_or_a_missing_folder_is_refused(tmp_path: Path) -> None:
+    with pytest.raises(MemoryFileError, match="is a directory"):
+        SceneMemory.open(tmp_path)
+    with pytest.raises(MemoryFileError, match="does not exist"):
+        SceneMemory.open(tmp_path / "nowhere" / "memory.sqlite")
+
+
+def test_an_in_memory_store_keeps_nothing() -> None:
+    taught(IN_MEMORY).close()
+    assert SceneMemory.open(IN_MEMORY).names() == ()
+
+
+def test_the_memory_stores_its_settings_and_a_schema_version(tmp_path: Path) -> None:
+    path = tmp_path / "m.sqlite"
+    SceneMemory.open(path, fuzziness=0.4).close()
+    with sqlite3.connect(path) as check:
+        meta = dict(check.execute("SELECT key, value FROM meta").fetchall())
+        version = check.execute("PRAGMA user_version").fetchone()[0]
+    assert meta["fuzziness"] == "0.4"
+    assert meta["threshold"] == "0.97"
+    assert version == 1
+    assert SceneMemory.open(path).settings.fuzziness == 0.4

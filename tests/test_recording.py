@@ -1,0 +1,171 @@
+"""The session recording: written by the real command, read back with rerun's own reader."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from rerun.chunk import RrdReader
+
+from dialogue import IN_MEMORY, DialogueManager, SceneMemory
+from grounding import demo_frame
+from tests.conftest import EXAMPLES
+from tests.test_cli import scenechat
+from viz import paths
+from viz.reading import entity_rows, transcript
+from viz.recorder import open_recorder
+
+
+@pytest.fixture(scope="module")
+def paper_recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("rec") / "paper.rrd"
+    result = scenechat(
+        "run", str(EXAMPLES / "paper.txt"), "--memory", ":memory:", "--record", str(path)
+    )
+    assert result.returncode == 0, result.stderr
+    return path
+
+
+def test_the_recording_has_the_interfaces_layout(paper_recording: Path) -> None:
+    reader = RrdReader(str(paper_recording))
+    assert [r.application_id for r in reader.recordings()] == ["scenechat"]
+    assert len(reader.blueprints()) == 1
+    entities = set(reader.store().schema().entity_paths())
+    assert {
+        "/dialogue",
+        "/world/objects",
+        "/world/relations",
+        "/hierarchy",
+        "/recognition/Scene1",
+        "/recognition/Scene2",
+        "/recognition/Scene3",
+    } <= entities
+
+
+def test_the_dialogue_log_holds_every_utterance_and_reply_in_turn_order(
+    paper_recording: Path,
+) -> None:
+    lines = transcript(paper_recording)
+    assert lines[0] == (1, "INFO", "you: what does this look like?")
+    assert lines[1][2].startswith("robot: I don't know any scenes yet")
+    assert (2, "INFO", "you: this is Scene1") in lines
+    assert [turn for turn, _, _ in lines] == sorted(turn for turn, _, _ in lines)
+    assert len(lines) == 2 * 10
+
+
+def test_objects_are_labelled_with_id_and_type_and_relations_with_word_and_degree(
+    paper_recording: Path,
+) -> None:
+    objects = entity_rows(paper_recording, paths.OBJECTS, ("Boxes3D:labels",))
+    assert objects[0].values["Boxes3D:labels"] == ["B: Book 1.00", "D: Book .80"]
+    relations = entity_rows(paper_recording, paths.RELATIONS, ("Arrows3D:labels",))
+    assert relations[0].values["Arrows3D:labels"] == ["right_of 0.90"]
+
+
+def test_each_learned_scene_has_its_degree_at_every_turn(paper_recording: Path) -> None:
+    scene3 = entity_rows(paper_recording, "/recognition/Scene3", ("Scalars:scalars",))
+    by_turn = {row.turn: row.values["Scalars:scalars"][0] for row in scene3}
+    assert sorted(by_turn) == [6, 7, 8, 9, 10]  # from the turn it was learned on
+    assert by_turn[7] == 0.0  # S1 shown
+    assert by_turn[8] == pytest.approx(3 / 7)  # S2 shown
+    assert by_turn[9] == 1.0  # S3 shown
+
+
+def test_the_hierarchy_graph_ends_with_every_positive_pair(paper_recording: Path) -> None:
+    nodes = entity_rows(paper_recording, paths.HIERARCHY, ("GraphNodes:node_ids",))
+    assert nodes[-1].values["GraphNodes:node_ids"] == ["Scene1", "Scene2", "Scene3"]
+    edges = entity_rows(paper_recording, paths.HIERARCHY, ("GraphEdges:edges",))
+    assert {(e["first"], e["second"]) for e in edges[-1].values["GraphEdges:edges"]} == {
+        ("Scene2", "Scene1"),
+        ("Scene3", "Scene1"),
+        ("Scene2", "Scene3"),
+        ("Scene3", "Scene2"),
+    }
+
+
+def test_rerun_verifies_the_recording(paper_recording: Path) -> None:
+    rerun = Path(sys.executable).with_name("rerun")
+    result = subprocess.run(
+        [str(rerun), "rrd", "verify", str(paper_recording)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stderr
+
+
+def test_review_tells_the_session(paper_recording: Path) -> None:
+    result = scenechat("review", str(paper_recording))
+    assert result.returncode == 0, result.stderr
+    assert "[2] you: this is Scene1" in result.stdout
+    assert "# Scene2" in result.stdout
+    assert "Scene3 -> Scene2" in result.stdout
+
+
+def test_an_unwritable_recording_warns_once_and_the_conversation_goes_on(tmp_path: Path) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    result = scenechat(
+        "--memory",
+        ":memory:",
+        "--record",
+        str(blocker / "session.rrd"),
+        stdin="this is a desk\nwhat is this?\n",
+    )
+    assert result.returncode == 0
+    assert "This is desk (definitely, 1.00)." in result.stdout
+    assert result.stderr.count("recording to") == 1
+    assert "the conversation goes on without it" in result.stderr
+
+
+@pytest.mark.filterwarnings("ignore:RRD file has no footer")  # what a killed session leaves
+def test_a_killed_session_leaves_every_finished_turn_readable(tmp_path: Path) -> None:
+    path = tmp_path / "killed.rrd"
+    script = Path(sys.executable).with_name("scenechat")
+    process = subprocess.Popen(
+        [str(script), "--memory", ":memory:", "--record", str(path)],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert process.stdin is not None
+    assert process.stdout is not None
+    process.stdin.write("this is a desk\nwhat is this?\n")
+    process.stdin.flush()
+    deadline = time.monotonic() + 60
+    seen = ""
+    while "This is desk" not in seen and time.monotonic() < deadline:
+        seen += process.stdout.readline()
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    texts = [text for _, _, text in transcript(path)]
+    assert texts[:4] == [
+        "you: this is a desk",
+        "robot: I learned 'desk' from hasBookRight 0.80.",
+        "you: what is this?",
+        "robot: This is desk (definitely, 1.00).",
+    ]
+
+
+def test_the_recorder_works_under_rerun_strict_mode(tmp_path: Path) -> None:
+    path = tmp_path / "strict.rrd"
+    recorder = open_recorder(path, strict=True)
+    manager = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
+    manager.observe(recorder)
+    for utterance in (
+        "this is a desk",
+        "show scene 3",
+        "what is this?",
+        "forget desk",
+        "what do you know?",
+    ):
+        manager.handle(utterance)
+    recorder.close()
+    assert recorder.failed is None
+    assert len(transcript(path)) == 10
