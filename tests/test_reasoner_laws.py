@@ -83,6 +83,16 @@ def test_subsumption_bounds_recognition_lukasiewicz_modus_ponens(
     assert degree_of(scene, b) >= degree_of(scene, a) + subsumption_degree(a, b) - 1.0 - 1e-12
 
 
+def shoulder_by_hand(shoulder: Shoulder, v: float) -> float:
+    """fuzzyDL's right shoulder, written out from SEMANTICS.md and the fixture's rule 3."""
+    a, b = shoulder.lower, shoulder.upper
+    if v >= b and v > 0:
+        return 1.0
+    if v <= a:
+        return 0.0
+    return (v - a) / (b - a)
+
+
 def brute_force_subsumption(a: SceneClass, b: SceneClass) -> float:
     """inf of min(1, 1 - A(x) + B(x)) over every combination of candidate values per feature.
 
@@ -96,8 +106,8 @@ def brute_force_subsumption(a: SceneClass, b: SceneClass) -> float:
     best = 1.0
     for values in itertools.product(candidates, repeat=len(features)):
         x = dict(zip(features, values, strict=True))
-        a_x = min((s(x[f]) for f, s in a.items()), default=1.0)
-        b_x = min((s(x[f]) for f, s in b.items()), default=1.0)
+        a_x = min((shoulder_by_hand(s, x[f]) for f, s in a.items()), default=1.0)
+        b_x = min((shoulder_by_hand(s, x[f]) for f, s in b.items()), default=1.0)
         best = min(best, 1.0 - a_x + b_x)
     return max(best, 0.0)
 
