@@ -43,6 +43,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return USAGE_ERROR
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # the reader (e.g. `| head`) has gone: not an error of ours
+        sys.stderr.close()
+        return 0
     return status
 
 
