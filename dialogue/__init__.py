@@ -13,7 +13,7 @@ from dialogue.errors import (
     UnknownSceneError,
 )
 from dialogue.manager import DialogueManager
-from dialogue.memory import IN_MEMORY, LearnedScene, MemorySettings, SceneMemory
+from dialogue.memory import IN_MEMORY, MemorySettings, SceneMemory, Undone
 from dialogue.script import ScriptResult, parse_script, play, read_script
 from dialogue.turn import Match, Subsumption, Turn, TurnEvent
 from dialogue.understanding import Request, understand
@@ -22,7 +22,6 @@ __all__ = [
     "IN_MEMORY",
     "DialogueError",
     "DialogueManager",
-    "LearnedScene",
     "Match",
     "MemoryFileError",
     "MemoryInUseError",
@@ -35,6 +34,7 @@ __all__ = [
     "Subsumption",
     "Turn",
     "TurnEvent",
+    "Undone",
     "UnknownSceneError",
     "parse_script",
     "play",

@@ -19,7 +19,13 @@ from dialogue.memory import SceneMemory
 from dialogue.turn import Match, Subsumption, Turn, TurnEvent
 from dialogue.understanding import MAX_NAME_CHARS, MAX_UTTERANCE_CHARS, Request, understand
 from grounding import Frame, GroundedScene, demo_frame, ground
-from reasoner import ScenechatError, SceneIndividual, ranked, recognition_degrees
+from reasoner import (
+    GeneralisationError,
+    ScenechatError,
+    SceneIndividual,
+    ranked,
+    recognition_degrees,
+)
 
 Observer = Callable[[TurnEvent], None]
 
@@ -33,6 +39,7 @@ class DialogueManager:
         self.turns = 0
         self.finished = False
         self._observers: list[Observer] = []
+        self._pending: tuple[str, SceneIndividual] | None = None  # a widening awaiting yes/no
 
     # -- front-end API -------------------------------------------------------------------
     def observe(self, observer: Observer) -> None:
@@ -71,6 +78,9 @@ class DialogueManager:
                 error=f"utterance of {len(utterance)} characters; at most {MAX_UTTERANCE_CHARS}",
             )
         request = understand(utterance)
+        pending, self._pending = self._pending, None
+        if pending is not None and request.intent in ("yes", "no"):
+            return self._settle(utterance, pending, accept=request.intent == "yes")
         handler = getattr(self, f"_on_{request.intent}")
         turn: Turn = handler(utterance, request)
         return turn
@@ -114,28 +124,51 @@ class DialogueManager:
         existing = self._existing(name)
         if existing is not None:
             return self._reteach(utterance, existing)
-        learned = self.memory.learn(name, individual)  # returns only once committed
+        self.memory.learn(name, individual)  # returns only once committed
         also = [
             replies.graded(m.name, m.degree)
             for m in self._matches()
             if m.name != name and m.degree >= self.memory.settings.threshold
         ]
-        reply = f"I learned {name!r} from {replies.features_text(list(learned.example.items()))}."
+        reply = f"I learned {name!r} from {replies.features_text(list(individual.items()))}."
         if also:
             reply += f" It also counts as {replies.joined(also)}."
         return self._turn(utterance, "teach", reply, scene=individual, learned=name)
 
     def _reteach(self, utterance: str, name: str) -> Turn:
+        """Teaching a known name: nothing to do, or a widening the person must confirm."""
+        individual = self.world.individual
         degree = self._degrees().get(name, 0.0)
         if degree >= self.memory.settings.threshold:
             reply = f"I already know this as {replies.graded(name, degree)}; nothing to change."
-        else:
+            return self._turn(utterance, "teach", reply, scene=individual)
+        try:
+            widened = self.memory.widened(name, individual)
+        except GeneralisationError:
             reply = (
-                f"I already know a different {name!r}: this scene matches it only "
-                f"{replies.degree_word(degree)} ({replies.degree_text(degree)}). "
-                f"Give this one another name, or say 'forget {name}' first."
+                f"This scene shares no feature with the {name!r} I know, so I cannot widen it "
+                "to cover both. Give this one another name."
             )
-        return self._turn(utterance, "teach", reply, scene=self.world.individual)
+            return self._turn(utterance, "teach", reply, scene=individual)
+        self._pending = (name, individual)
+        reply = (
+            f"This does not look like the {name!r} I know ({replies.degree_word(degree)}, "
+            f"{replies.degree_text(degree)}). Shall I widen {name!r} to cover both? It would "
+            f"then need {replies.class_text(widened)}"
+            f"{replies.dropped_text(self.memory.scene_class(name), widened)}. Say yes or no."
+        )
+        return self._turn(utterance, "clarify", reply, scene=individual)
+
+    def _settle(
+        self, utterance: str, pending: tuple[str, SceneIndividual], *, accept: bool
+    ) -> Turn:
+        name, example = pending
+        if not accept:
+            return self._turn(utterance, "teach", f"All right, {name!r} stays as it was.")
+        self.memory.widen(name, example)  # returns only once committed
+        needs = replies.class_text(self.memory.scene_class(name))
+        reply = f"I widened {name!r} to cover both: it now needs {needs}."
+        return self._turn(utterance, "teach", reply, scene=example, learned=name)
 
     def _on_recognise(self, utterance: str, _: Request) -> Turn:
         individual = self.world.individual
@@ -149,7 +182,7 @@ class DialogueManager:
         )
 
     def _recognition_reply(self, matches: list[Match]) -> str:
-        if not self.memory.names():
+        if not len(self.memory):
             return "I don't know any scenes yet. What is this? Say 'this is a ...' to teach me."
         if not self.world.individual:
             return "I see no typed objects in any relation here, so I cannot recognise a scene."
@@ -185,6 +218,31 @@ class DialogueManager:
                 )
         return self._turn(utterance, "list", reply, scenes=names, hierarchy=edges)
 
+    def _on_yes(self, utterance: str, _: Request) -> Turn:
+        return self._turn(utterance, "unknown", "There is nothing for me to confirm right now.")
+
+    _on_no = _on_yes
+
+    def _on_undo(self, utterance: str, _: Request) -> Turn:
+        undone = self.memory.undo()  # returns only once committed
+        if undone is None:
+            return self._turn(utterance, "undo", "There is nothing to undo.")
+        reply = {
+            "learn": f"I undid learning {undone.name!r}: I no longer know it.",
+            "widen": f"I undid widening {undone.name!r}: it is as it was before.",
+            "forget": f"I remember {undone.name!r} again.",
+            "rename": f"{undone.other_name!r} is called {undone.name!r} again.",
+        }[undone.kind]
+        return self._turn(utterance, "undo", reply)
+
+    def _on_rename(self, utterance: str, request: Request) -> Turn:
+        name, new_name = request.name or "", _checked_name(request.argument or "")
+        try:
+            old, new = self.memory.rename(name, new_name)
+        except UnknownSceneError:
+            return self._turn(utterance, "rename", self._unknown_name_reply(name))
+        return self._turn(utterance, "rename", f"I renamed {old!r} to {new!r}.")
+
     def _on_forget(self, utterance: str, request: Request) -> Turn:
         name = request.name or ""
         try:
@@ -212,14 +270,15 @@ class DialogueManager:
             return None
 
     def _degrees(self) -> dict[str, float]:
+        """The current scene's degree in every learned class, 0 included."""
         table = self.memory.table
         degrees = recognition_degrees(table, self.world.individual)
-        return {name: float(d) for name, d in zip(table.names, degrees, strict=True)}
+        return {table.name(int(r)): float(degrees[r]) for r in table.live_rows()}
 
     def _matches(self) -> list[Match]:
         table = self.memory.table
         degrees = recognition_degrees(table, self.world.individual)
-        return [Match(name, degree) for name, degree in ranked(table.names, degrees)]
+        return [Match(name, degree) for name, degree in ranked(table, degrees)]
 
     def _turn(
         self,
@@ -254,9 +313,10 @@ class DialogueManager:
         event = TurnEvent(
             turn=turn,
             world=self.world,
-            classes={n: s.scene_class for n, s in self.memory.scenes().items()},
+            scene_names=self.memory.names(),
             hierarchy=self.memory.hierarchy,
             degrees=self._degrees(),
+            changed_class=self.memory.scene_class(turn.learned) if turn.learned else None,
         )
         for observer in list(self._observers):
             try:

@@ -1,28 +1,40 @@
 """Learned scenes, kept in SQLite so that nothing the robot says it learned is ever lost.
 
-Each teaching act is one transaction (the class, its example and its hierarchy pairs), committed
-with `synchronous=FULL` in WAL mode before the robot may say "I learned". Opening never writes to
-an existing file: a file that is not a scenechat memory is refused and left byte-for-byte as it
-was. The hierarchy is stored sparsely (pairs with degree > 0) and updated one class at a time.
+Every change (learning a scene, widening it with another example, forgetting, renaming, undoing)
+is one transaction, committed with `synchronous=FULL` in WAL mode before the method returns, so
+the robot may only say "I learned" once it is on disk. Opening never writes to an existing file:
+a file that is not a scenechat memory is refused and left byte-for-byte as it was.
+
+The reasoner's view (a `ClassTable` and the sparse hierarchy) is kept in step with the file and
+updated incrementally: one class against all others per change, never the whole hierarchy.
 
 Schema (version 1):
-    meta(key, value)                       application, schema_version, fuzziness, threshold
-    scenes(id, name, taught_at, fuzziness)  one row per learned class; names unique, any case
-    class_features(scene_id, feature, lower, upper)
-    example_features(scene_id, feature, count)
-    subsumptions(sub_id, sup_id, degree)   deg(sub ⊑ sup) > 0
+    meta(key, value)                         application, schema_version, fuzziness, threshold
+    scenes(id, name, taught_at, fuzziness, forgotten)   live names unique in any case
+    class_features(scene_id, feature, lower, upper)     the class as it stands
+    examples(id, scene_id, taught_at)                   every example taught for a scene
+    example_features(example_id, feature, count)
+    subsumptions(sub_id, sup_id, degree)     deg(sub ⊑ sup) > 0 between live scenes
+    acts(id, kind, scene_id, payload, at)    the undo log: learn, widen, forget, rename
+Forgetting only marks a scene (so undo can bring it back); its pairs leave the hierarchy.
 """
 
 from __future__ import annotations
 
 import datetime as dt
+import json
 import sqlite3
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from dialogue.errors import MemoryFileError, MemoryInUseError, UnknownSceneError
+from dialogue.errors import (
+    MemoryFileError,
+    MemoryInUseError,
+    SceneNameError,
+    UnknownSceneError,
+)
 from reasoner import (
     DEFAULT_FUZZINESS,
     DEFAULT_THRESHOLD,
@@ -30,11 +42,11 @@ from reasoner import (
     Hierarchy,
     SceneClass,
     SceneIndividual,
-    Shoulder,
     check_fuzziness,
     check_threshold,
-    extended,
+    generalised_class,
     learn_class,
+    pairs_with,
 )
 
 SCHEMA_VERSION = 1
@@ -46,30 +58,48 @@ _SCHEMA = """
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE scenes (
     id INTEGER PRIMARY KEY,
-    name TEXT NOT NULL UNIQUE COLLATE NOCASE,
+    name TEXT NOT NULL,
     taught_at TEXT NOT NULL,
-    fuzziness REAL NOT NULL
+    fuzziness REAL NOT NULL,
+    forgotten INTEGER NOT NULL DEFAULT 0
 );
+CREATE UNIQUE INDEX scenes_live_name ON scenes (name COLLATE NOCASE) WHERE forgotten = 0;
 CREATE TABLE class_features (
     scene_id INTEGER NOT NULL REFERENCES scenes(id) ON DELETE CASCADE,
     feature TEXT NOT NULL,
     lower REAL NOT NULL,
     upper REAL NOT NULL,
     PRIMARY KEY (scene_id, feature)
-);
-CREATE TABLE example_features (
+) WITHOUT ROWID;
+CREATE TABLE examples (
+    id INTEGER PRIMARY KEY,
     scene_id INTEGER NOT NULL REFERENCES scenes(id) ON DELETE CASCADE,
+    taught_at TEXT NOT NULL
+);
+CREATE INDEX examples_scene ON examples (scene_id);
+CREATE TABLE example_features (
+    example_id INTEGER NOT NULL REFERENCES examples(id) ON DELETE CASCADE,
     feature TEXT NOT NULL,
     count REAL NOT NULL,
-    PRIMARY KEY (scene_id, feature)
-);
+    PRIMARY KEY (example_id, feature)
+) WITHOUT ROWID;
 CREATE TABLE subsumptions (
     sub_id INTEGER NOT NULL REFERENCES scenes(id) ON DELETE CASCADE,
     sup_id INTEGER NOT NULL REFERENCES scenes(id) ON DELETE CASCADE,
     degree REAL NOT NULL,
     PRIMARY KEY (sub_id, sup_id)
+) WITHOUT ROWID;
+CREATE INDEX subsumptions_sup ON subsumptions (sup_id);
+CREATE TABLE acts (
+    id INTEGER PRIMARY KEY,
+    kind TEXT NOT NULL,
+    scene_id INTEGER NOT NULL,
+    payload TEXT NOT NULL,
+    at TEXT NOT NULL
 );
 """
+
+Pair = tuple[str, str]
 
 
 @dataclass(frozen=True, slots=True)
@@ -81,12 +111,12 @@ class MemorySettings:
 
 
 @dataclass(frozen=True, slots=True)
-class LearnedScene:
-    """One learned class, with the example it was learned from."""
+class Undone:
+    """What `undo` reverted: the kind of act and the scene name(s) involved."""
 
+    kind: str
     name: str
-    scene_class: SceneClass
-    example: SceneIndividual
+    other_name: str | None = None
 
 
 class SceneMemory:
@@ -97,10 +127,12 @@ class SceneMemory:
         self.location = location
         self.stored_settings = _read_settings(connection)
         self.settings = self.stored_settings
-        self._ids: dict[str, int] = {}
-        self._scenes: dict[str, LearnedScene] = {}
+        self._ids: dict[str, int] = {}  # live name -> scene id, in id order
+        self._rows: dict[str, int] = {}  # live name -> table row
+        self._spelling: dict[str, str] = {}  # casefolded name -> stored name
         self._table = ClassTable.empty()
-        self._hierarchy = Hierarchy()
+        self._pairs: dict[Pair, float] = {}
+        self._snapshot: Hierarchy | None = None
         self._load()
 
     @classmethod
@@ -111,8 +143,8 @@ class SceneMemory:
 
         A new memory stores the fuzziness and threshold it is created with (defaults when not
         given). An existing memory keeps its stored values; values given here apply to this
-        session only (new classes are learned with the session's fuzziness) and the memory
-        reports the difference through `overridden()`.
+        session only (new classes are learned with the session's fuzziness, recognition uses
+        its threshold) and `overridden()` says so, for the person to be told.
         """
         if fuzziness is not None:
             check_fuzziness(fuzziness)
@@ -142,31 +174,47 @@ class SceneMemory:
         return memory
 
     def overridden(self) -> list[str]:
-        """What this session uses differently from what the memory stores, for a notice."""
+        """What this session uses differently from what the memory stores."""
         notes = []
-        for field in ("fuzziness", "threshold"):
-            stored, used = getattr(self.stored_settings, field), getattr(self.settings, field)
+        for name in ("fuzziness", "threshold"):
+            stored, used = getattr(self.stored_settings, name), getattr(self.settings, name)
             if stored != used:
-                notes.append(f"{field} {used:g} for this session (the memory stores {stored:g})")
+                notes.append(f"{name} {used:g} for this session (the memory stores {stored:g})")
         return notes
 
     def close(self) -> None:
         self._db.close()
 
     # -- reading -------------------------------------------------------------------------
-    def names(self) -> tuple[str, ...]:
-        """Learned scene names, in the order they were taught."""
-        return tuple(self._scenes)
+    def __len__(self) -> int:
+        return len(self._ids)
 
-    def scenes(self) -> Mapping[str, LearnedScene]:
-        return dict(self._scenes)
+    def names(self) -> tuple[str, ...]:
+        """Learned scene names, in the order they were first taught."""
+        return tuple(sorted(self._ids, key=self._ids.__getitem__))
 
     def resolve(self, name: str) -> str:
         """The stored spelling of `name` (names match regardless of case)."""
-        for stored in self._scenes:
-            if stored.casefold() == name.casefold():
-                return stored
-        raise UnknownSceneError(f"I don't know a scene called {name!r}")
+        try:
+            return self._spelling[name.casefold()]
+        except KeyError:
+            raise UnknownSceneError(f"I don't know a scene called {name!r}") from None
+
+    def scene_class(self, name: str) -> SceneClass:
+        return self._table.scene_class(self._rows[self.resolve(name)])
+
+    def examples(self, name: str) -> list[SceneIndividual]:
+        """Every example taught for `name`, oldest first (read from the file on demand)."""
+        scene_id = self._ids[self.resolve(name)]
+        rows = self._db.execute(
+            "SELECT e.id, f.feature, f.count FROM examples e JOIN example_features f "
+            "ON f.example_id = e.id WHERE e.scene_id = ? ORDER BY e.id",
+            (scene_id,),
+        ).fetchall()
+        grouped: dict[int, dict[str, float]] = {}
+        for example_id, feature, count in rows:
+            grouped.setdefault(example_id, {})[feature] = count
+        return [SceneIndividual.of(counts) for counts in grouped.values()]
 
     @property
     def table(self) -> ClassTable:
@@ -174,39 +222,185 @@ class SceneMemory:
 
     @property
     def hierarchy(self) -> Hierarchy:
-        return self._hierarchy
+        """A snapshot of the hierarchy (copied once per change, on first read)."""
+        if self._snapshot is None:
+            self._snapshot = Hierarchy(dict(self._pairs))
+        return self._snapshot
+
+    def last_act(self) -> tuple[str, str] | None:
+        """(kind, scene name) of the act `undo` would revert, or None."""
+        row = self._db.execute(
+            "SELECT a.kind, s.name FROM acts a JOIN scenes s ON s.id = a.scene_id "
+            "ORDER BY a.id DESC LIMIT 1"
+        ).fetchone()
+        return (row[0], row[1]) if row else None
 
     # -- changing ------------------------------------------------------------------------
-    def learn(self, name: str, example: SceneIndividual) -> LearnedScene:
-        """Learn `name` from `example`; returns only after the transaction has committed."""
+    def learn(self, name: str, example: SceneIndividual) -> SceneClass:
+        """Learn a new scene `name` from `example`; returns once the transaction committed."""
+        if name.casefold() in self._spelling:
+            raise SceneNameError(f"a scene called {self._spelling[name.casefold()]!r} exists")
         scene_class = learn_class(example, fuzziness=self.settings.fuzziness)
-        classes = {n: s.scene_class for n, s in self._scenes.items()} | {name: scene_class}
-        table = ClassTable.from_classes(classes)
-        hierarchy = extended(self._hierarchy, table, table.names.index(name))
+        table, row = self._table.with_class(name, scene_class)
+        pairs = pairs_with(table, row)
         with self._transaction():
-            scene_id = self._insert_scene(name, scene_class, example)
+            scene_id = self._insert_scene(name)
+            self._write_class(scene_id, scene_class)
+            self._insert_example(scene_id, example)
             ids = self._ids | {name: scene_id}
-            self._db.executemany(
-                "INSERT INTO subsumptions (sub_id, sup_id, degree) VALUES (?, ?, ?)",
-                [(ids[a], ids[b], d) for (a, b), d in hierarchy.items() if name in (a, b)],
-            )
-        learned = LearnedScene(name, scene_class, example)
-        self._ids[name] = scene_id
-        self._scenes[name] = learned
-        self._table, self._hierarchy = table, hierarchy
-        return learned
+            self._insert_pairs(pairs, ids)
+            self._log("learn", scene_id, {})
+        self._admit(name, scene_id, table, row, pairs)
+        return scene_class
+
+    def widened(self, name: str, example: SceneIndividual) -> SceneClass:
+        """The class `name` would become if `example` were taught for it too (nothing changes)."""
+        return generalised_class([*self.examples(name), example], fuzziness=self.settings.fuzziness)
+
+    def widen(self, name: str, example: SceneIndividual) -> SceneClass:
+        """Teach one more example for `name`: its class becomes the one that covers them all."""
+        stored = self.resolve(name)
+        scene_class = self.widened(stored, example)
+        previous = self.scene_class(stored)
+        scene_id = self._ids[stored]
+        table, row = self._table.without_row(self._rows[stored]).with_class(stored, scene_class)
+        pairs = pairs_with(table, row)
+        with self._transaction():
+            self._write_class(scene_id, scene_class, replace=True)
+            example_id = self._insert_example(scene_id, example)
+            self._replace_pairs(scene_id, pairs)
+            self._log("widen", scene_id, {"previous": _triples(previous), "example": example_id})
+        self._replace(stored, table, row, pairs)
+        return scene_class
 
     def forget(self, name: str) -> str:
         """Forget the scene `name` (any case); returns the stored spelling once committed."""
         stored = self.resolve(name)
+        scene_id = self._ids[stored]
         with self._transaction():
-            self._db.execute("DELETE FROM scenes WHERE id = ?", (self._ids[stored],))
-        del self._ids[stored], self._scenes[stored]
-        self._table = ClassTable.from_classes({n: s.scene_class for n, s in self._scenes.items()})
-        self._hierarchy = self._hierarchy.without(stored)
+            self._db.execute("UPDATE scenes SET forgotten = 1 WHERE id = ?", (scene_id,))
+            self._delete_pairs(scene_id)
+            self._log("forget", scene_id, {})
+        self._evict(stored)
         return stored
 
-    # -- internals -----------------------------------------------------------------------
+    def rename(self, name: str, new_name: str) -> tuple[str, str]:
+        """Rename a scene; returns (old, new) once committed. Degrees do not change."""
+        old = self.resolve(name)
+        taken = self._spelling.get(new_name.casefold())
+        if taken is not None and taken != old:
+            raise SceneNameError(f"a scene called {taken!r} exists already")
+        scene_id = self._ids[old]
+        with self._transaction():
+            self._db.execute("UPDATE scenes SET name = ? WHERE id = ?", (new_name, scene_id))
+            self._log("rename", scene_id, {"from": old, "to": new_name})
+        self._relabel(old, new_name)
+        return old, new_name
+
+    def undo(self) -> Undone | None:
+        """Revert the last change (learn, widen, forget or rename); None when there is none."""
+        row = self._db.execute(
+            "SELECT id, kind, scene_id, payload FROM acts ORDER BY id DESC LIMIT 1"
+        ).fetchone()
+        if row is None:
+            return None
+        act_id, kind, scene_id, payload = row
+        undo = getattr(self, f"_undo_{kind}")
+        done: Undone = undo(act_id, scene_id, json.loads(payload))
+        return done
+
+    # -- undo, one act at a time -----------------------------------------------------------
+    def _undo_learn(self, act_id: int, scene_id: int, _: dict[str, object]) -> Undone:
+        name = self._name_of(scene_id)
+        with self._transaction():
+            self._db.execute("DELETE FROM scenes WHERE id = ?", (scene_id,))
+            self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
+        self._evict(name)
+        return Undone("learn", name)
+
+    def _undo_widen(self, act_id: int, scene_id: int, payload: dict[str, object]) -> Undone:
+        name = self._name_of(scene_id)
+        previous = SceneClass.of({f: (a, b) for f, a, b in payload["previous"]})  # type: ignore[attr-defined]
+        table, row = self._table.without_row(self._rows[name]).with_class(name, previous)
+        pairs = pairs_with(table, row)
+        with self._transaction():
+            self._write_class(scene_id, previous, replace=True)
+            self._db.execute("DELETE FROM examples WHERE id = ?", (payload["example"],))
+            self._replace_pairs(scene_id, pairs)
+            self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
+        self._replace(name, table, row, pairs)
+        return Undone("widen", name)
+
+    def _undo_forget(self, act_id: int, scene_id: int, _: dict[str, object]) -> Undone:
+        (name,) = self._db.execute("SELECT name FROM scenes WHERE id = ?", (scene_id,)).fetchone()
+        rows = self._db.execute(
+            "SELECT feature, lower, upper FROM class_features WHERE scene_id = ?", (scene_id,)
+        ).fetchall()
+        scene_class = SceneClass.of({f: (a, b) for f, a, b in rows})
+        table, row = self._table.with_class(name, scene_class)
+        pairs = pairs_with(table, row)
+        with self._transaction():
+            self._db.execute("UPDATE scenes SET forgotten = 0 WHERE id = ?", (scene_id,))
+            self._insert_pairs(pairs, self._ids | {name: scene_id})
+            self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
+        self._admit(name, scene_id, table, row, pairs)
+        return Undone("forget", name)
+
+    def _undo_rename(self, act_id: int, scene_id: int, payload: dict[str, object]) -> Undone:
+        current, previous = self._name_of(scene_id), str(payload["from"])
+        with self._transaction():
+            self._db.execute("UPDATE scenes SET name = ? WHERE id = ?", (previous, scene_id))
+            self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
+        self._relabel(current, previous)
+        return Undone("rename", previous, current)
+
+    # -- the in-memory view ----------------------------------------------------------------
+    def _admit(
+        self, name: str, scene_id: int, table: ClassTable, row: int, pairs: dict[Pair, float]
+    ) -> None:
+        self._ids[name], self._rows[name], self._spelling[name.casefold()] = scene_id, row, name
+        self._table = table
+        self._pairs.update(pairs)
+        self._snapshot = None
+
+    def _replace(self, name: str, table: ClassTable, row: int, pairs: dict[Pair, float]) -> None:
+        self._drop_pairs(name)
+        self._rows[name], self._table = row, table
+        self._pairs.update(pairs)
+        self._compact_if_sparse()
+
+    def _evict(self, name: str) -> None:
+        self._table = self._table.without_row(self._rows.pop(name))
+        del self._ids[name], self._spelling[name.casefold()]
+        self._drop_pairs(name)
+        self._compact_if_sparse()
+
+    def _relabel(self, old: str, new: str) -> None:
+        scene_id, row = self._ids.pop(old), self._rows.pop(old)
+        del self._spelling[old.casefold()]
+        table, new_row = self._table.without_row(row).with_class(new, self._table.scene_class(row))
+        self._ids[new], self._rows[new], self._spelling[new.casefold()] = scene_id, new_row, new
+        self._table = table
+        self._pairs = {
+            (new if a == old else a, new if b == old else b): d for (a, b), d in self._pairs.items()
+        }
+        self._snapshot = None
+        self._ids = dict(sorted(self._ids.items(), key=lambda item: item[1]))
+
+    def _drop_pairs(self, name: str) -> None:
+        self._pairs = {p: d for p, d in self._pairs.items() if name not in p}
+        self._snapshot = None
+
+    def _compact_if_sparse(self) -> None:
+        """Drop dead rows once they outnumber the live ones (row indices are rebuilt)."""
+        if self._table.rows > 64 and len(self._table) * 2 < self._table.rows:
+            self._table = self._table.compacted()
+            self._rows = {name: row for row, name in enumerate(self._table.names)}
+
+    def _name_of(self, scene_id: int) -> str:
+        return next(name for name, i in self._ids.items() if i == scene_id)
+
+    # -- writing -------------------------------------------------------------------------
     @contextmanager
     def _transaction(self) -> Iterator[None]:
         try:
@@ -220,44 +414,84 @@ class SceneMemory:
                 ) from None
             raise MemoryFileError(f"memory {self.location}: cannot be written ({error})") from None
 
-    def _insert_scene(self, name: str, scene_class: SceneClass, example: SceneIndividual) -> int:
-        taught_at = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+    def _insert_scene(self, name: str) -> int:
         cursor = self._db.execute(
             "INSERT INTO scenes (name, taught_at, fuzziness) VALUES (?, ?, ?)",
-            (name, taught_at, self.settings.fuzziness),
+            (name, _now(), self.settings.fuzziness),
         )
-        scene_id = int(cursor.lastrowid or 0)
+        return int(cursor.lastrowid or 0)
+
+    def _write_class(
+        self, scene_id: int, scene_class: SceneClass, *, replace: bool = False
+    ) -> None:
+        if replace:
+            self._db.execute("DELETE FROM class_features WHERE scene_id = ?", (scene_id,))
         self._db.executemany(
             "INSERT INTO class_features VALUES (?, ?, ?, ?)",
             [(scene_id, f, s.lower, s.upper) for f, s in scene_class.items()],
         )
+
+    def _insert_example(self, scene_id: int, example: SceneIndividual) -> int:
+        cursor = self._db.execute(
+            "INSERT INTO examples (scene_id, taught_at) VALUES (?, ?)", (scene_id, _now())
+        )
+        example_id = int(cursor.lastrowid or 0)
         self._db.executemany(
             "INSERT INTO example_features VALUES (?, ?, ?)",
-            [(scene_id, f, c) for f, c in example.items()],
+            [(example_id, f, c) for f, c in example.items()],
         )
-        return scene_id
+        return example_id
 
-    def _load(self) -> None:
-        rows = self._db.execute("SELECT id, name FROM scenes ORDER BY id").fetchall()
-        shoulders: dict[int, dict[str, Shoulder]] = {i: {} for i, _ in rows}
-        for i, feature, lower, upper in self._db.execute("SELECT * FROM class_features"):
-            shoulders[i][feature] = Shoulder(lower, upper)
-        examples: dict[int, dict[str, float]] = {i: {} for i, _ in rows}
-        for i, feature, count in self._db.execute("SELECT * FROM example_features"):
-            examples[i][feature] = count
-        for i, name in rows:
-            self._ids[name] = i
-            self._scenes[name] = LearnedScene(
-                name, SceneClass.of(shoulders[i]), SceneIndividual.of(examples[i])
-            )
-        names = {i: n for n, i in self._ids.items()}
-        self._table = ClassTable.from_classes({n: s.scene_class for n, s in self._scenes.items()})
-        self._hierarchy = Hierarchy(
-            {
-                (names[a], names[b]): d
-                for a, b, d in self._db.execute("SELECT sub_id, sup_id, degree FROM subsumptions")
-            }
+    def _insert_pairs(self, pairs: dict[Pair, float], ids: dict[str, int]) -> None:
+        self._db.executemany(
+            "INSERT INTO subsumptions VALUES (?, ?, ?)",
+            [(ids[a], ids[b], d) for (a, b), d in pairs.items()],
         )
+
+    def _delete_pairs(self, scene_id: int) -> None:
+        self._db.execute(
+            "DELETE FROM subsumptions WHERE sub_id = ? OR sup_id = ?", (scene_id, scene_id)
+        )
+
+    def _replace_pairs(self, scene_id: int, pairs: dict[Pair, float]) -> None:
+        self._delete_pairs(scene_id)
+        self._insert_pairs(pairs, self._ids)
+
+    def _log(self, kind: str, scene_id: int, payload: dict[str, object]) -> None:
+        self._db.execute(
+            "INSERT INTO acts (kind, scene_id, payload, at) VALUES (?, ?, ?, ?)",
+            (kind, scene_id, json.dumps(payload), _now()),
+        )
+
+    # -- reading the file ----------------------------------------------------------------
+    def _load(self) -> None:
+        scenes = self._db.execute(
+            "SELECT id, name FROM scenes WHERE forgotten = 0 ORDER BY id"
+        ).fetchall()
+        triples: dict[int, list[tuple[str, float, float]]] = {i: [] for i, _ in scenes}
+        for scene_id, feature, lower, upper in self._db.execute(
+            "SELECT c.scene_id, c.feature, c.lower, c.upper FROM class_features c "
+            "JOIN scenes s ON s.id = c.scene_id WHERE s.forgotten = 0"
+        ):
+            triples[scene_id].append((feature, lower, upper))
+        names = [name for _, name in scenes]
+        self._table = ClassTable.from_rows(names, [triples[i] for i, _ in scenes])
+        for row, (scene_id, name) in enumerate(scenes):
+            self._ids[name], self._rows[name] = scene_id, row
+            self._spelling[name.casefold()] = name
+        by_id = dict(scenes)
+        self._pairs = {
+            (by_id[a], by_id[b]): d
+            for a, b, d in self._db.execute("SELECT sub_id, sup_id, degree FROM subsumptions")
+        }
+
+
+def _triples(scene_class: SceneClass) -> list[tuple[str, float, float]]:
+    return [(f, s.lower, s.upper) for f, s in scene_class.items()]
+
+
+def _now() -> str:
+    return dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
 
 
 def _connect(location: str) -> sqlite3.Connection:
@@ -319,12 +553,12 @@ def _prepare(connection: sqlite3.Connection, location: str, settings: MemorySett
             f"memory {location}: was written by a newer scenechat (schema {version}, this one "
             f"reads up to {SCHEMA_VERSION}); upgrade scenechat to open it"
         )
-    _set_durable(connection)
+    connection.execute("PRAGMA synchronous = FULL")
 
 
 def _create(connection: sqlite3.Connection, settings: MemorySettings) -> None:
     connection.execute("PRAGMA journal_mode = WAL")
-    _set_durable(connection)
+    connection.execute("PRAGMA synchronous = FULL")
     with connection:
         connection.execute("BEGIN IMMEDIATE")
         for statement in _SCHEMA.split(";"):
@@ -341,10 +575,6 @@ def _create(connection: sqlite3.Connection, settings: MemorySettings) -> None:
         )
         connection.execute(f"PRAGMA application_id = {APPLICATION_ID}")
         connection.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
-
-
-def _set_durable(connection: sqlite3.Connection) -> None:
-    connection.execute("PRAGMA synchronous = FULL")
 
 
 def _read_settings(connection: sqlite3.Connection) -> MemorySettings:

@@ -6,7 +6,9 @@ with a word: definitely (from .97), mostly (from .7), somewhat (from .4), slight
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+
+from reasoner import Shoulder
 
 _WORDS: tuple[tuple[float, str], ...] = (
     (0.97, "definitely"),
@@ -45,11 +47,24 @@ def features_text(counts: Sequence[tuple[str, float]]) -> str:
     return ", ".join(f"{name} {degree_text(value)}" for name, value in counts)
 
 
+def class_text(scene_class: Mapping[str, Shoulder]) -> str:
+    """`hasBookRight >= 0.80 and hasCupRight >= 0.50`: what a class asks for in full."""
+    return joined([f"{f} >= {degree_text(s.upper)}" for f, s in scene_class.items()])
+
+
+def dropped_text(before: Mapping[str, Shoulder], after: Mapping[str, Shoulder]) -> str:
+    """` (no longer hasCupRight)` for features a widening gives up, or nothing."""
+    dropped = [f for f in before if f not in after]
+    return f" (no longer {joined(dropped)})" if dropped else ""
+
+
 HELP = """I understand:
   this is a NAME / call this a NAME      learn the scene in front of me as NAME
   what does this look like? / what is this?   recognise it against what I know
   what do you know?                      list the scenes I learned and how they relate
   forget NAME                            forget a scene
+  rename NAME to NEW                     rename a scene
+  undo                                   take back the last change (teach, forget, rename)
   show scene 1 / 2 / 3                   switch the demo table to one of the paper's scenes
   help                                   this text
   quit                                   end the conversation"""

@@ -77,7 +77,9 @@ class TurnEvent:
 
     turn: Turn
     world: GroundedScene | None
-    classes: Mapping[str, SceneClass]
+    scene_names: tuple[str, ...]
     hierarchy: Hierarchy
     degrees: Mapping[str, float]
     """The current scene's degree in every learned class (0 included)."""
+    changed_class: SceneClass | None = None
+    """The class of `turn.learned` as it now stands, when the turn taught one."""

@@ -46,6 +46,13 @@ _PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
             r"(?:show|use|switch to|load|go to)(?: me)?(?: the)?(?: demo)?(?: scene| table)?\s*"
             r"(?P<argument>s?\s*[1-3]|one|two|three)",
         ),
+        ("undo", r"(?:undo(?: that| it| the last (?:thing|change|step))?|take (?:that|it) back)"),
+        ("yes", r"(?:yes|y|yeah|yep|sure|ok|okay|do it|please do|go ahead)"),
+        ("no", r"(?:no|n|nope|don't|do not|cancel|never mind|leave it)"),
+        (
+            "rename",
+            rf"rename\s+{_ARTICLE}(?P<name>.+?)\s+(?:to|as|into)\s+{_ARTICLE}(?P<argument>.+)",
+        ),
         ("forget", rf"forget(?: about)?\s+{_ARTICLE}{_NAME}"),
         (
             "teach",
@@ -78,7 +85,9 @@ def understand(text: str) -> Request:
         groups = match.groupdict()
         name = clean_name(groups["name"]) if groups.get("name") else None
         argument = groups.get("argument")
-        if argument is not None:
+        if argument is not None and intent == "rename":
+            argument = clean_name(argument)
+        elif argument is not None:
             digits = argument.lower().replace("s", "").strip()
             argument = "S" + _NUMBER_WORDS.get(digits, digits)
         return Request(intent, name=name, argument=argument)

@@ -14,6 +14,7 @@ from reasoner.class_table import ClassTable, ranked, recognition_degrees
 from reasoner.errors import (
     EmptySceneError,
     FuzzinessError,
+    GeneralisationError,
     IndividualError,
     ReasonerError,
     ScenechatError,
@@ -26,11 +27,12 @@ from reasoner.scene_class import (
     SceneClass,
     check_fuzziness,
     check_threshold,
+    generalised_class,
     learn_class,
 )
 from reasoner.shoulder import Shoulder, shoulder_values
 from reasoner.sigma_count import scene_individual, sigma_counts
-from reasoner.subsumption import subsumption_degree
+from reasoner.subsumption import shoulder_gap, subsumption_degree, subsumptions_of
 
 DEFAULT_THRESHOLD = 0.97
 """theta: the paper counts a scene as recognised from this degree on."""
@@ -41,6 +43,7 @@ __all__ = [
     "ClassTable",
     "EmptySceneError",
     "FuzzinessError",
+    "GeneralisationError",
     "Hierarchy",
     "IndividualError",
     "ReasonerError",
@@ -53,13 +56,16 @@ __all__ = [
     "check_threshold",
     "extended",
     "feature_name",
+    "generalised_class",
     "hierarchy_of",
     "learn_class",
     "pairs_with",
     "ranked",
     "recognition_degrees",
     "scene_individual",
+    "shoulder_gap",
     "shoulder_values",
     "sigma_counts",
     "subsumption_degree",
+    "subsumptions_of",
 ]

@@ -30,3 +30,7 @@ class FuzzinessError(ReasonerError, ValueError):
 
 class EmptySceneError(ReasonerError, ValueError):
     """A scene with no features was to be learned: its class would recognise every scene."""
+
+
+class GeneralisationError(ReasonerError, ValueError):
+    """Examples that share no feature: a class covering them all would recognise any scene."""

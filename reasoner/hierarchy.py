@@ -1,7 +1,7 @@
 """The scene hierarchy: every ordered pair of distinct classes with a subsumption degree > 0.
 
 Stored sparsely (most pairs are 0 once scenes differ in their features) and grown one class at a
-time: adding a class costs one vectorised pass of it against all others, in both directions.
+time: adding a class costs one pruned, vectorised pass of it against all others, both ways.
 """
 
 from __future__ import annotations
@@ -38,31 +38,25 @@ class Hierarchy(Mapping[Pair, float]):
         return Hierarchy({p: d for p, d in self._degrees.items() if name not in p})
 
 
-def pairs_with(table: ClassTable, index: int) -> dict[Pair, float]:
-    """The hierarchy entries that involve row `index`, against every other row."""
-    name = table.names[index]
-    below, above = subsumptions_of(table, index)
-    pairs: dict[Pair, float] = {}
-    for j, other in enumerate(table.names):
-        if j == index:
-            continue
-        if below[j] > 0.0:
-            pairs[(name, other)] = float(below[j])
-        if above[j] > 0.0:
-            pairs[(other, name)] = float(above[j])
+def pairs_with(table: ClassTable, row: int) -> dict[Pair, float]:
+    """The hierarchy entries that involve `row`, against every other live row."""
+    name = table.name(row)
+    above, up, below, down = subsumptions_of(table, row)
+    pairs = {(name, table.name(int(j))): float(d) for j, d in zip(above, up, strict=True)}
+    pairs.update({(table.name(int(j)), name): float(d) for j, d in zip(below, down, strict=True)})
     return pairs
 
 
-def extended(hierarchy: Hierarchy, table: ClassTable, index: int) -> Hierarchy:
-    """The hierarchy after row `index` of `table` was added (or changed)."""
-    name = table.names[index]
+def extended(hierarchy: Hierarchy, table: ClassTable, row: int) -> Hierarchy:
+    """The hierarchy after `row` of `table` was added (or its class changed)."""
+    name = table.name(row)
     kept = {p: d for p, d in hierarchy.items() if name not in p}
-    return Hierarchy({**kept, **pairs_with(table, index)})
+    return Hierarchy({**kept, **pairs_with(table, row)})
 
 
 def hierarchy_of(table: ClassTable) -> Hierarchy:
     """The whole hierarchy from scratch: the reference the incremental one must equal."""
     pairs: dict[Pair, float] = {}
-    for index in range(len(table)):
-        pairs.update(pairs_with(table, index))
+    for row in table.live_rows():
+        pairs.update(pairs_with(table, int(row)))
     return Hierarchy(pairs)

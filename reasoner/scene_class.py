@@ -9,10 +9,10 @@ the fuzzyDL fixture) by `SceneClass.of` with explicit shoulders.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
-from reasoner.errors import EmptySceneError, FuzzinessError
+from reasoner.errors import EmptySceneError, FuzzinessError, GeneralisationError
 from reasoner.individual import SceneIndividual
 from reasoner.shoulder import Shoulder
 
@@ -71,3 +71,25 @@ def learn_class(individual: SceneIndividual, *, fuzziness: float = DEFAULT_FUZZI
     return SceneClass.of(
         {name: Shoulder((1.0 - phi) * count, count) for name, count in individual.items()}
     )
+
+
+def generalised_class(
+    examples: Sequence[SceneIndividual], *, fuzziness: float = DEFAULT_FUZZINESS
+) -> SceneClass:
+    """The most specific class that recognises every example at 1.
+
+    Keeps the features all examples have, each with its apex at the smallest count among them
+    (and the lower breakpoint at (1 - phi) times that), so every example reaches 1 and any scene
+    that has at least as much of each shared feature as the least of them does too.
+    """
+    phi = check_fuzziness(fuzziness)
+    if not examples:
+        raise EmptySceneError("a class needs at least one example")
+    shared = set(examples[0]).intersection(*examples[1:])
+    if not shared:
+        raise GeneralisationError(
+            "these examples share no feature, so no class covers them all without matching "
+            "every scene"
+        )
+    apex = {f: min(e[f] for e in examples) for f in sorted(shared)}
+    return SceneClass.of({f: Shoulder((1.0 - phi) * b, b) for f, b in apex.items()})

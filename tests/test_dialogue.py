@@ -6,6 +6,7 @@ import pytest
 
 from dialogue import IN_MEMORY, DialogueManager, SceneMemory, TurnEvent, understand
 from grounding import demo_frame, parse_frame
+from reasoner import Shoulder
 
 
 @pytest.fixture
@@ -63,18 +64,56 @@ def test_an_unrecognised_scene_names_the_closest_and_asks(manager: DialogueManag
     assert "What is it?" in reply
 
 
-def test_teaching_an_existing_name_for_a_different_scene_changes_nothing(
+def test_teaching_a_known_name_for_a_different_scene_asks_first_and_no_keeps_it(
     manager: DialogueManager,
 ) -> None:
     manager.handle("this is a reading desk")  # S2
     manager.set_frame(demo_frame("S1"))
-    turn = manager.handle("this is a reading desk")
-    assert turn.learned is None
-    assert "I already know a different 'reading desk'" in turn.reply
-    assert manager.memory.scenes()["reading desk"].example == {
-        "hasBookRight": 1.2,
-        "hasCupRight": 0.5,
-    }
+    asked = manager.handle("this is a reading desk")
+    assert asked.intent == "clarify"
+    assert asked.learned is None
+    assert "Shall I widen 'reading desk' to cover both?" in asked.reply
+    assert "hasBookRight >= 0.80 (no longer hasCupRight)" in asked.reply
+    assert "stays as it was" in manager.handle("no").reply
+    assert manager.memory.scene_class("reading desk")["hasCupRight"].upper == 0.5
+
+
+def test_yes_widens_the_class_to_cover_both_examples_and_undo_restores_it(
+    manager: DialogueManager,
+) -> None:
+    manager.handle("this is a reading desk")  # S2: BookRight 1.2, CupRight .5
+    manager.set_frame(demo_frame("S1"))  # BookRight .8
+    manager.handle("this is a reading desk")
+    widened = manager.handle("yes")
+    assert widened.learned == "reading desk"
+    assert "it now needs hasBookRight >= 0.80" in widened.reply
+    assert dict(manager.memory.scene_class("reading desk")) == {"hasBookRight": Shoulder(0.4, 0.8)}
+    for scene in ("S1", "S2"):  # both examples are now recognised at 1
+        manager.set_frame(demo_frame(scene))
+        assert manager.handle("what is this?").reply.startswith("This is reading desk (definitely")
+    assert "as it was before" in manager.handle("undo").reply
+    assert manager.memory.scene_class("reading desk")["hasCupRight"].upper == 0.5
+
+
+def test_an_unrelated_utterance_drops_the_pending_question(manager: DialogueManager) -> None:
+    manager.handle("this is a reading desk")
+    manager.set_frame(demo_frame("S1"))
+    manager.handle("this is a reading desk")
+    manager.handle("what do you know?")
+    assert "nothing for me to confirm" in manager.handle("yes").reply
+    assert "hasCupRight" in manager.memory.scene_class("reading desk")
+
+
+def test_rename_and_undo(manager: DialogueManager) -> None:
+    manager.handle("this is a desk")
+    assert (
+        "I renamed 'desk' to 'reading desk'"
+        in manager.handle("rename the desk to reading desk").reply
+    )
+    assert manager.memory.names() == ("reading desk",)
+    assert "'reading desk' is called 'desk' again" in manager.handle("undo").reply
+    assert "I undid learning 'desk'" in manager.handle("undo").reply
+    assert "nothing to undo" in manager.handle("undo").reply
 
 
 def test_a_scene_without_features_is_not_learned(manager: DialogueManager) -> None:

@@ -10,8 +10,15 @@ from pathlib import Path
 
 import pytest
 
-from dialogue import IN_MEMORY, MemoryFileError, SceneMemory, UnknownSceneError
-from reasoner import SceneIndividual
+from dialogue import (
+    IN_MEMORY,
+    MemoryFileError,
+    SceneMemory,
+    SceneNameError,
+    Undone,
+    UnknownSceneError,
+)
+from reasoner import SceneIndividual, Shoulder
 
 S1 = SceneIndividual.of({"hasBookRight": 0.8})
 S2 = SceneIndividual.of({"hasBookRight": 1.2, "hasCupRight": 0.5})
@@ -34,8 +41,8 @@ def test_learned_scenes_and_hierarchy_survive_reopening(tmp_path: Path) -> None:
     taught(path).close()
     memory = SceneMemory.open(path)
     assert memory.names() == ("Scene1", "Scene2", "Scene3")
-    assert memory.scenes()["Scene2"].example == S2
-    shoulder = memory.scenes()["Scene2"].scene_class["hasBookRight"]
+    assert memory.examples("Scene2") == [S2]
+    shoulder = memory.scene_class("Scene2")["hasBookRight"]
     assert (shoulder.lower, shoulder.upper) == pytest.approx((0.6, 1.2))
     assert dict(memory.hierarchy) == pytest.approx(
         {
@@ -53,7 +60,7 @@ def test_a_learned_scene_is_committed_before_learn_returns(tmp_path: Path) -> No
     program = (
         "import os, sys\n"
         "from dialogue import SceneMemory\n"
-        "from reasoner import SceneIndividual\n"
+        "from reasoner import SceneIndividual, Shoulder\n"
         f"m = SceneMemory.open({str(path)!r})\n"
         "m.learn('desk', SceneIndividual.of({'hasBookRight': 0.8}))\n"
         "os.kill(os.getpid(), 9)\n"
@@ -144,3 +151,46 @@ def test_the_memory_stores_its_settings_and_a_schema_version(tmp_path: Path) -> 
     assert meta["threshold"] == "0.97"
     assert version == 1
     assert SceneMemory.open(path).settings.fuzziness == 0.4
+
+
+def test_widening_keeps_every_example_and_undo_restores_the_class(tmp_path: Path) -> None:
+    path = tmp_path / "m.sqlite"
+    memory = taught(path)
+    memory.widen("Scene2", S3)
+    assert dict(memory.scene_class("Scene2")) == {
+        "hasBookRight": Shoulder(0.5, 1.0),
+        "hasCupRight": Shoulder(0.25, 0.5),
+    }
+    assert memory.examples("Scene2") == [S2, S3]
+    memory.close()
+    reopened = SceneMemory.open(path)
+    assert reopened.examples("Scene2") == [S2, S3]
+    assert reopened.undo() == Undone("widen", "Scene2")
+    assert reopened.scene_class("Scene2")["hasBookRight"] == Shoulder(0.6, 1.2)
+    assert reopened.examples("Scene2") == [S2]
+
+
+def test_undo_walks_back_forget_rename_and_learn_in_order(tmp_path: Path) -> None:
+    memory = taught(tmp_path / "m.sqlite")
+    memory.forget("Scene1")
+    memory.rename("Scene2", "kitchen")
+    assert memory.undo() == Undone("rename", "Scene2", "kitchen")
+    assert memory.undo() == Undone("forget", "Scene1")
+    assert memory.names() == ("Scene1", "Scene2", "Scene3")
+    assert memory.hierarchy.degree("Scene2", "Scene1") == 1.0
+    assert memory.undo() == Undone("learn", "Scene3")
+    assert memory.names() == ("Scene1", "Scene2")
+
+
+def test_a_forgotten_name_can_be_taught_again(tmp_path: Path) -> None:
+    memory = taught(tmp_path / "m.sqlite")
+    memory.forget("Scene1")
+    memory.learn("scene1", S2)
+    assert memory.names() == ("Scene2", "Scene3", "scene1")
+
+
+def test_renaming_onto_a_taken_name_is_refused(tmp_path: Path) -> None:
+    memory = taught(tmp_path / "m.sqlite")
+    with pytest.raises(SceneNameError, match="exists already"):
+        memory.rename("Scene1", "scene2")
+    assert memory.rename("Scene1", "SCENE1") == ("Scene1", "SCENE1")

@@ -80,7 +80,7 @@ def _display_positions(world: GroundedScene) -> Any:
 
 
 def _log_knowledge(rr: Any, rec: Any, event: TurnEvent) -> None:
-    names = list(event.classes)
+    names = list(event.scene_names)
     if names:
         rec.log(paths.HIERARCHY, rr.GraphNodes(node_ids=names, labels=names))
         edges = [(sub, sup) for sub, sup in event.hierarchy]
@@ -90,13 +90,13 @@ def _log_knowledge(rr: Any, rec: Any, event: TurnEvent) -> None:
     for name, degree in event.degrees.items():
         part = rr.escape_entity_path_part(name)
         rec.log(f"{paths.RECOGNITION}/{part}", rr.Scalars(degree))
-    if event.turn.learned is not None:
+    if event.turn.learned is not None and event.changed_class is not None:
         learned = event.turn.learned
         part = rr.escape_entity_path_part(learned)
         rec.log(
             f"{paths.CLASSES}/{part}",
             rr.TextDocument(
-                class_markdown(learned, event.classes[learned]), media_type="text/markdown"
+                class_markdown(learned, event.changed_class), media_type="text/markdown"
             ),
         )
 
