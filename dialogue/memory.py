@@ -24,7 +24,7 @@ from __future__ import annotations
 import datetime as dt
 import json
 import sqlite3
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,6 +35,7 @@ from dialogue.errors import (
     SceneNameError,
     UnknownSceneError,
 )
+from dialogue.pair_buffer import PairBuffer
 from reasoner import (
     DEFAULT_FUZZINESS,
     DEFAULT_THRESHOLD,
@@ -131,7 +132,7 @@ class SceneMemory:
         self._rows: dict[str, int] = {}  # live name -> table row
         self._spelling: dict[str, str] = {}  # casefolded name -> stored name
         self._table = ClassTable.empty()
-        self._pairs: dict[Pair, float] = {}
+        self._pairs: PairBuffer | None = None  # read from the file on first use
         self._snapshot: Hierarchy | None = None
         self._load()
 
@@ -222,9 +223,12 @@ class SceneMemory:
 
     @property
     def hierarchy(self) -> Hierarchy:
-        """A snapshot of the hierarchy (copied once per change, on first read)."""
+        """A snapshot of the hierarchy; the stored pairs are read on the first call."""
         if self._snapshot is None:
-            self._snapshot = Hierarchy(dict(self._pairs))
+            if self._pairs is None:
+                self._pairs = PairBuffer.load(self._db)
+            labels = {scene_id: name for name, scene_id in self._ids.items()}
+            self._snapshot = Hierarchy(*self._pairs.view(), labels)
         return self._snapshot
 
     def last_act(self) -> tuple[str, str] | None:
@@ -238,20 +242,41 @@ class SceneMemory:
     # -- changing ------------------------------------------------------------------------
     def learn(self, name: str, example: SceneIndividual) -> SceneClass:
         """Learn a new scene `name` from `example`; returns once the transaction committed."""
-        if name.casefold() in self._spelling:
-            raise SceneNameError(f"a scene called {self._spelling[name.casefold()]!r} exists")
-        scene_class = learn_class(example, fuzziness=self.settings.fuzziness)
-        table, row = self._table.with_class(name, scene_class)
-        pairs = pairs_with(table, row)
+        return self.learn_many([(name, example)])[0]
+
+    def learn_many(self, scenes: Iterable[tuple[str, SceneIndividual]]) -> list[SceneClass]:
+        """Learn several new scenes in one transaction (an import): as if learned one by one.
+
+        All or nothing: if any name is taken or any example cannot define a class, nothing is
+        learned. Each scene is its own act, so undo takes them back one at a time.
+        """
+        table, new_pairs, learned = self._table, {}, []
+        spelling = dict(self._spelling)
+        for name, example in scenes:
+            if name.casefold() in spelling:
+                raise SceneNameError(f"a scene called {spelling[name.casefold()]!r} exists")
+            spelling[name.casefold()] = name
+            scene_class = learn_class(example, fuzziness=self.settings.fuzziness)
+            table, row = table.with_class(name, scene_class)
+            new_pairs.update(pairs_with(table, row))
+            learned.append((name, example, scene_class, row))
         with self._transaction():
-            scene_id = self._insert_scene(name)
-            self._write_class(scene_id, scene_class)
-            self._insert_example(scene_id, example)
-            ids = self._ids | {name: scene_id}
-            self._insert_pairs(pairs, ids)
-            self._log("learn", scene_id, {})
-        self._admit(name, scene_id, table, row, pairs)
-        return scene_class
+            ids = dict(self._ids)
+            for name, example, scene_class, _ in learned:
+                ids[name] = self._insert_scene(name)
+                self._write_class(ids[name], scene_class)
+                self._insert_example(ids[name], example)
+                self._log("learn", ids[name], {})
+            self._insert_pairs(new_pairs, ids)
+        for name, _, _, row in learned:
+            self._ids[name], self._rows[name], self._spelling[name.casefold()] = (
+                ids[name],
+                row,
+                name,
+            )
+        self._table = table
+        self._add_pairs(new_pairs)
+        return [scene_class for _, _, scene_class, _ in learned]
 
     def widened(self, name: str, example: SceneIndividual) -> SceneClass:
         """The class `name` would become if `example` were taught for it too (nothing changes)."""
@@ -360,19 +385,18 @@ class SceneMemory:
     ) -> None:
         self._ids[name], self._rows[name], self._spelling[name.casefold()] = scene_id, row, name
         self._table = table
-        self._pairs.update(pairs)
-        self._snapshot = None
+        self._add_pairs(pairs)
 
     def _replace(self, name: str, table: ClassTable, row: int, pairs: dict[Pair, float]) -> None:
-        self._drop_pairs(name)
+        self._drop_pairs(self._ids[name])
         self._rows[name], self._table = row, table
-        self._pairs.update(pairs)
+        self._add_pairs(pairs)
         self._compact_if_sparse()
 
     def _evict(self, name: str) -> None:
         self._table = self._table.without_row(self._rows.pop(name))
-        del self._ids[name], self._spelling[name.casefold()]
-        self._drop_pairs(name)
+        self._drop_pairs(self._ids.pop(name))
+        del self._spelling[name.casefold()]
         self._compact_if_sparse()
 
     def _relabel(self, old: str, new: str) -> None:
@@ -381,14 +405,21 @@ class SceneMemory:
         table, new_row = self._table.without_row(row).with_class(new, self._table.scene_class(row))
         self._ids[new], self._rows[new], self._spelling[new.casefold()] = scene_id, new_row, new
         self._table = table
-        self._pairs = {
-            (new if a == old else a, new if b == old else b): d for (a, b), d in self._pairs.items()
-        }
-        self._snapshot = None
         self._ids = dict(sorted(self._ids.items(), key=lambda item: item[1]))
+        self._snapshot = None  # pairs are kept by scene id: only the labels change
 
-    def _drop_pairs(self, name: str) -> None:
-        self._pairs = {p: d for p, d in self._pairs.items() if name not in p}
+    def _add_pairs(self, pairs: dict[Pair, float]) -> None:
+        if self._pairs is not None and pairs:
+            self._pairs.append(
+                [self._ids[a] for a, _ in pairs],
+                [self._ids[b] for _, b in pairs],
+                list(pairs.values()),
+            )
+        self._snapshot = None
+
+    def _drop_pairs(self, scene_id: int) -> None:
+        if self._pairs is not None:
+            self._pairs.drop_involving(scene_id)
         self._snapshot = None
 
     def _compact_if_sparse(self) -> None:
@@ -479,11 +510,6 @@ class SceneMemory:
         for row, (scene_id, name) in enumerate(scenes):
             self._ids[name], self._rows[name] = scene_id, row
             self._spelling[name.casefold()] = name
-        by_id = dict(scenes)
-        self._pairs = {
-            (by_id[a], by_id[b]): d
-            for a, b, d in self._db.execute("SELECT sub_id, sup_id, degree FROM subsumptions")
-        }
 
 
 def _triples(scene_class: SceneClass) -> list[tuple[str, float, float]]:

@@ -1,41 +1,80 @@
 """The scene hierarchy: every ordered pair of distinct classes with a subsumption degree > 0.
 
-Stored sparsely (most pairs are 0 once scenes differ in their features) and grown one class at a
-time: adding a class costs one pruned, vectorised pass of it against all others, both ways.
+Stored sparsely as three parallel arrays (sub id, sup id, degree) with a label per id, so a
+hierarchy of a million pairs costs about 24 MB rather than a dict's 200; the mapping interface
+(`(sub, sup) -> degree`) is built on demand. It grows one class at a time: adding a class costs
+one pruned, vectorised pass of it against all others, both ways (`pairs_with`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+import numpy.typing as npt
 
 from reasoner.class_table import ClassTable
 from reasoner.subsumption import subsumptions_of
 
 Pair = tuple[str, str]
+IntArray = npt.NDArray[np.int64]
+FloatArray = npt.NDArray[np.float64]
+
+
+def _no_ids() -> IntArray:
+    return np.zeros(0, dtype=np.int64)
 
 
 @dataclass(frozen=True, eq=False)  # equality is Mapping's: equal to any equal mapping
 class Hierarchy(Mapping[Pair, float]):
-    """An immutable mapping (sub, sup) -> deg(sub ⊑ sup) > 0, sub != sup."""
+    """An immutable mapping (sub, sup) -> deg(sub ⊑ sup) > 0 over labelled ids."""
 
-    _degrees: Mapping[Pair, float] = field(default_factory=dict)
+    sub: IntArray = field(default_factory=_no_ids)
+    sup: IntArray = field(default_factory=_no_ids)
+    degrees: FloatArray = field(default_factory=lambda: np.zeros(0))
+    labels: Mapping[int, str] = field(default_factory=dict)
 
-    def __getitem__(self, pair: Pair) -> float:
-        return self._degrees[pair]
-
-    def __iter__(self) -> Iterator[Pair]:
-        return iter(self._degrees)
+    @classmethod
+    def from_pairs(cls, pairs: Mapping[Pair, float]) -> Hierarchy:
+        names = sorted({name for pair in pairs for name in pair})
+        ids = {name: i for i, name in enumerate(names)}
+        return cls(
+            np.array([ids[a] for a, _ in pairs], dtype=np.int64),
+            np.array([ids[b] for _, b in pairs], dtype=np.int64),
+            np.array(list(pairs.values()), dtype=float),
+            dict(enumerate(names)),
+        )
 
     def __len__(self) -> int:
-        return len(self._degrees)
+        return len(self.degrees)
+
+    def __iter__(self) -> Iterator[Pair]:
+        labels = self.labels
+        return (
+            (labels[a], labels[b])
+            for a, b in zip(self.sub.tolist(), self.sup.tolist(), strict=True)
+        )
+
+    def __getitem__(self, pair: Pair) -> float:
+        return self._index[pair]
+
+    def edges(self) -> Iterator[tuple[str, str, float]]:
+        """(sub, sup, degree) for every pair, without building the mapping's index."""
+        labels = self.labels
+        for a, b, d in zip(
+            self.sub.tolist(), self.sup.tolist(), self.degrees.tolist(), strict=True
+        ):
+            yield labels[a], labels[b], d
 
     def degree(self, sub: str, sup: str) -> float:
         """deg(sub ⊑ sup); 1 for a class and itself, 0 for a pair not stored."""
-        return 1.0 if sub == sup else self._degrees.get((sub, sup), 0.0)
+        return 1.0 if sub == sup else self._index.get((sub, sup), 0.0)
 
-    def without(self, name: str) -> Hierarchy:
-        return Hierarchy({p: d for p, d in self._degrees.items() if name not in p})
+    @cached_property
+    def _index(self) -> dict[Pair, float]:
+        return {(a, b): d for a, b, d in self.edges()}
 
 
 def pairs_with(table: ClassTable, row: int) -> dict[Pair, float]:
@@ -47,11 +86,11 @@ def pairs_with(table: ClassTable, row: int) -> dict[Pair, float]:
     return pairs
 
 
-def extended(hierarchy: Hierarchy, table: ClassTable, row: int) -> Hierarchy:
+def extended(hierarchy: Mapping[Pair, float], table: ClassTable, row: int) -> Hierarchy:
     """The hierarchy after `row` of `table` was added (or its class changed)."""
     name = table.name(row)
     kept = {p: d for p, d in hierarchy.items() if name not in p}
-    return Hierarchy({**kept, **pairs_with(table, row)})
+    return Hierarchy.from_pairs({**kept, **pairs_with(table, row)})
 
 
 def hierarchy_of(table: ClassTable) -> Hierarchy:
@@ -59,4 +98,4 @@ def hierarchy_of(table: ClassTable) -> Hierarchy:
     pairs: dict[Pair, float] = {}
     for row in table.live_rows():
         pairs.update(pairs_with(table, int(row)))
-    return Hierarchy(pairs)
+    return Hierarchy.from_pairs(pairs)

@@ -20,6 +20,8 @@ breakpoint of the definition.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import numpy.typing as npt
 
@@ -67,34 +69,64 @@ def subsumption_degree(sub: SceneClass, sup: SceneClass) -> float:
     return float(np.clip(1.0 + gaps.min(), 0.0, 1.0))
 
 
+COLUMNS_PER_PASS = 8
+"""Features evaluated per pass before candidates already at degree 0 are dropped."""
+
+
 def subsumptions_of(
     table: ClassTable, row: int
 ) -> tuple[IntArray, FloatArray, IntArray, FloatArray]:
     """One class against all others, both ways, pruned by feature containment.
 
     Returns (rows j, deg(row ⊑ j)) and (rows j, deg(j ⊑ row)), each for every live j != row
-    whose degree is > 0.
+    whose degree is > 0. Candidates are first those whose features nest (F(j) ⊆ F(row) for
+    row ⊑ j, F(row) ⊆ F(j) for j ⊑ row) and whose breakpoints do not already force a 0;
+    their gaps are then taken a few features at a time,
+    dropping each candidate as soon as one feature's gap reaches -1 (degree 0 whatever the
+    rest), so classes over the same features cost little more than their first few columns.
     """
-    mask = table.mask()
-    columns = np.flatnonzero(mask[row])
+    columns = np.flatnonzero(table.mask()[row])
     words = table.bits()[row]
     others = np.ones(table.rows, dtype=bool)
     others[row] = False
-    lower, upper = table.lower(), table.upper()
+    lower, upper, mask = table.lower(), table.upper(), table.mask()
+    row_lower, row_upper = lower[row], upper[row]
 
-    above = np.flatnonzero(table.within(words) & others)  # F(j) ⊆ F(row): row ⊑ j possible
-    grid = np.ix_(above, columns)
-    gaps_up = shoulder_gap(lower[row, columns], upper[row, columns], lower[grid], upper[grid])
-    up = _degrees(np.where(mask[grid], gaps_up, 0.0))
+    def up_gaps(rows: IntArray, cols: IntArray) -> FloatArray:  # row as sub, rows as sup
+        grid = np.ix_(rows, cols)
+        gaps = shoulder_gap(row_lower[cols], row_upper[cols], lower[grid], upper[grid])
+        return np.where(mask[grid], gaps, 0.0)
 
-    below = np.flatnonzero(table.covering(words) & others)  # F(row) ⊆ F(j): j ⊑ row possible
-    grid = np.ix_(below, columns)
-    down = _degrees(
-        shoulder_gap(lower[grid], upper[grid], lower[row, columns], upper[row, columns])
-    )
-    return above[up > 0.0], up[up > 0.0], below[down > 0.0], down[down > 0.0]
+    def down_gaps(rows: IntArray, cols: IntArray) -> FloatArray:  # rows as sub, row as sup
+        grid = np.ix_(rows, cols)
+        return shoulder_gap(lower[grid], upper[grid], row_lower[cols], row_upper[cols])
+
+    # A sup whose zero region reaches past the sub's apex (a_sup > b_sub) on any feature
+    # leaves a gap of -1 there: one comparison per feature rules most candidates out.
+    # (Outside a class's features its lower breakpoint is 0, which never rules anything out.)
+    above = np.flatnonzero(table.within(words) & others)
+    above = above[np.all(lower[np.ix_(above, columns)] <= row_upper[columns], axis=1)]
+    below = np.flatnonzero(table.covering(words) & others)
+    below = below[np.all(upper[np.ix_(below, columns)] >= row_lower[columns], axis=1)]
+    above, up = _surviving(above, columns, up_gaps)
+    below, down = _surviving(below, columns, down_gaps)
+    return above, up, below, down
 
 
-def _degrees(gaps: FloatArray) -> FloatArray:
-    result: FloatArray = np.clip(1.0 + gaps.min(axis=1, initial=0.0), 0.0, 1.0)
-    return result
+def _surviving(
+    candidates: IntArray,
+    columns: IntArray,
+    gaps_of: Callable[[IntArray, IntArray], FloatArray],
+) -> tuple[IntArray, FloatArray]:
+    """Candidates with degree > 0 and their degrees, evaluating columns a few at a time."""
+    lowest = np.zeros(len(candidates))
+    for start in range(0, len(columns), COLUMNS_PER_PASS):
+        if candidates.size == 0:
+            break
+        chunk = columns[start : start + COLUMNS_PER_PASS]
+        lowest = np.minimum(lowest, gaps_of(candidates, chunk).min(axis=1))
+        alive = lowest > -1.0
+        candidates, lowest = candidates[alive], lowest[alive]
+    degrees: FloatArray = np.clip(1.0 + lowest, 0.0, 1.0)
+    positive = degrees > 0.0
+    return candidates[positive], degrees[positive]

@@ -102,7 +102,8 @@ def brute_force_subsumption(a: SceneClass, b: SceneClass) -> float:
     features = sorted(set(a) | set(b))
     breakpoints = {0.0} | {s.lower for s in [*a.values(), *b.values()]}
     breakpoints |= {s.upper for s in [*a.values(), *b.values()]}
-    candidates = sorted(breakpoints | {p - EPSILON for p in breakpoints if p > EPSILON} | {1e6})
+    below = {p - EPSILON for p in breakpoints if p > EPSILON}
+    candidates = sorted(breakpoints | below | {EPSILON, 1e6})
     best = 1.0
     for values in itertools.product(candidates, repeat=len(features)):
         x = dict(zip(features, values, strict=True))
@@ -114,9 +115,12 @@ def brute_force_subsumption(a: SceneClass, b: SceneClass) -> float:
 
 @st.composite
 def wide_shoulders(draw: st.DrawFn) -> Shoulder:
-    """Steps or ramps at least .01 wide, so a left limit is within 1e-7 of p - 1e-9."""
+    """Ramps at least .01 wide (a left limit is then within 1e-7 of p - 1e-9), steps, zeros."""
     upper = draw(st.floats(min_value=0.02, max_value=5.0))
-    if draw(st.booleans()):
+    kind = draw(st.sampled_from(["ramp", "step", "zero"]))
+    if kind == "zero":  # fuzzyDL's b = 0: 1 for any positive count, 0 for none
+        return Shoulder(0.0, 0.0)
+    if kind == "step":
         return Shoulder(upper, upper)
     return Shoulder(draw(st.floats(min_value=0.0, max_value=upper - 0.01)), upper)
 
@@ -174,3 +178,40 @@ def test_sigma_counts_lie_between_zero_and_the_number_of_references(
 def test_sigma_counts_ignore_an_object_related_to_itself() -> None:
     counts = sigma_counts([[1.0], [1.0]], [[[0.9, 0.0], [0.0, 0.9]]])
     assert counts[0, 0] == 0.0
+
+
+def equation_two_by_hand(
+    types: list[list[float]], relations: list[list[list[float]]]
+) -> list[list[float]]:
+    """e(T, R) = sum_r max_{t != r} min(T(t), R(r, t)), written as the loops of the paper."""
+    n = len(types)
+    return [
+        [
+            sum(
+                max((min(types[t][j], relation[r][t]) for t in range(n) if t != r), default=0.0)
+                for r in range(n)
+            )
+            for relation in relations
+        ]
+        for j in range(len(types[0]))
+    ]
+
+
+@given(
+    st.integers(min_value=1, max_value=6).flatmap(
+        lambda n: st.tuples(
+            st.lists(st.lists(sst.degrees, min_size=3, max_size=3), min_size=n, max_size=n),
+            st.lists(
+                st.lists(st.lists(sst.degrees, min_size=n, max_size=n), min_size=n, max_size=n),
+                min_size=1,
+                max_size=3,
+            ),
+        )
+    )
+)
+def test_sigma_counts_equal_equation_two_written_as_loops(
+    data: tuple[list[list[float]], list[list[list[float]]]],
+) -> None:
+    types, relations = data
+    expected = equation_two_by_hand(types, relations)
+    np.testing.assert_allclose(sigma_counts(types, relations), expected, atol=1e-12)

@@ -1,0 +1,49 @@
+"""Run the benchmarks: `python -m bench [--quick] [--only GROUP ...] [--json PATH]`."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+from pathlib import Path
+from typing import Any
+
+from bench import m1, scale
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(prog="python -m bench", description=__doc__)
+    parser.add_argument("--quick", action="store_true", help="smaller sizes for a first look")
+    parser.add_argument(
+        "--only", nargs="+", choices=["scale", "m1", "reference"], help="run only these groups"
+    )
+    parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
+    options = parser.parse_args()
+    groups = options.only or ["scale", "m1", "reference"]
+    report: dict[str, Any] = {
+        "machine": {
+            "python": sys.version.split()[0],
+            "platform": platform.platform(),
+            "cpus": os.cpu_count(),
+        },
+    }
+    if "scale" in groups:
+        sizes = [10, 100, 1000] if options.quick else [10, 100, 1000, 10_000]
+        report["scale"] = scale.run(sizes)
+    if "m1" in groups:
+        sizes = [10, 100] if options.quick else [10, 100, 1000]
+        report["m1"] = m1.run(sizes, [1, 3, 7])
+    if "reference" in groups:
+        from bench import reference  # noqa: PLC0415 - needs the optional fuzzy-dl-owl2
+
+        report["reference"] = reference.run(scenes=5 if options.quick else 10)
+    if options.json:
+        Path(options.json).write_text(json.dumps(report, indent=2), encoding="utf-8")
+        print(f"\nwrote {options.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
