@@ -6,6 +6,7 @@ implementation of equation (2) can do less than look at every relation degree.
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -44,14 +45,18 @@ def geometry_frame(objects: int, *, seed: int) -> Any:
     )
 
 
+def _read_once(relations: Any) -> Any:
+    return relations.max(axis=2).sum()
+
+
 def run(sizes: list[int], relation_kinds: list[int]) -> list[dict[str, Any]]:
-    results = []
+    results: list[dict[str, Any]] = []
     for objects in sizes:
         for kinds in relation_kinds:
             types, relations = random_percepts(objects, kinds, seed=objects + kinds)
             repeats = 20 if objects <= 100 else 5
-            m1 = median_ms(lambda t=types, r=relations: sigma_counts(t, r), repeats=repeats)
-            baseline = median_ms(lambda r=relations: r.max(axis=2).sum(), repeats=repeats)
+            m1 = median_ms(partial(sigma_counts, types, relations), repeats=repeats)
+            baseline = median_ms(partial(_read_once, relations), repeats=repeats)
             results.append(
                 {
                     "objects": objects,
@@ -66,7 +71,7 @@ def run(sizes: list[int], relation_kinds: list[int]) -> list[dict[str, Any]]:
             {
                 "objects": objects,
                 "relations": "geometry",
-                "m1_ms": median_ms(lambda f=frame: ground(f), repeats=5),
+                "m1_ms": median_ms(partial(ground, frame), repeats=5),
                 "numpy_pass_ms": None,
                 "ratio": None,
             }

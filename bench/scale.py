@@ -11,6 +11,7 @@ import json
 import subprocess
 import sys
 import tempfile
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +37,10 @@ TARGETS_MS = {
 }
 OPEN_TARGET_S = 1.0
 RSS_TARGET_MB = 200.0
+
+
+def _recognise(table: ClassTable, scene: SceneIndividual) -> Any:
+    return ranked(table, recognition_degrees(table, scene))
 
 
 def numpy_pass(table: ClassTable, individual: SceneIndividual) -> Any:
@@ -66,14 +71,9 @@ def _measure(size: int, kind: str) -> dict[str, Any]:
             [lambda: memory.learn_many((f"s{i}", s) for i, s in enumerate(known))]
         )[0]
         table = memory.table
-        recognise = [
-            median_ms(lambda q=q: ranked(table, recognition_degrees(table, q)), repeats=3)
-            for q in queries
-        ]
-        baseline = [median_ms(lambda q=q: numpy_pass(table, q), repeats=3) for q in queries]
-        learn = samples_ms(
-            [lambda e=e, i=i: memory.learn(f"new{i}", e) for i, e in enumerate(extra)]
-        )
+        recognise = [median_ms(partial(_recognise, table, q), repeats=3) for q in queries]
+        baseline = [median_ms(partial(numpy_pass, table, q), repeats=3) for q in queries]
+        learn = samples_ms([partial(memory.learn, f"new{i}", e) for i, e in enumerate(extra)])
         update = _hierarchy_update_ms(memory.table, extra[0])
         pairs = len(memory.hierarchy)
         memory.close()
@@ -135,7 +135,7 @@ def _targets_met(
     return (
         recognise_ms <= TARGETS_MS[(kind, "recognise")]
         and learn_ms <= TARGETS_MS[(kind, "learn")]
-        and opened["open_s"] <= OPEN_TARGET_S
+        and opened["open_s"] + opened["hierarchy_load_s"] <= OPEN_TARGET_S
         and opened["rss_mb"] <= RSS_TARGET_MB
     )
 
@@ -155,6 +155,7 @@ def _print(results: list[dict[str, Any]]) -> None:
             "hier. update",
             "ratio",
             "open s",
+            "+hier. s",
             "RSS MB",
             "pairs",
             "targets",
@@ -172,6 +173,7 @@ def _print(results: list[dict[str, Any]]) -> None:
                 r["hierarchy_update_ms"],
                 r["hierarchy_update_ratio"],
                 r["open_s"],
+                r["hierarchy_load_s"],
                 r["rss_mb"],
                 r["hierarchy_pairs"],
                 {None: "", True: "met", False: "MISSED"}[r["targets_met"]],

@@ -3,6 +3,7 @@
     scenechat [chat] [options]       talk to the robot (the embedded demo table by default)
     scenechat run SCRIPT... [opts]   play dialogue scripts; exit 0 only if every expectation held
     scenechat review FILE.rrd        summarise a recorded session
+    scenechat export --fuzzydl PATH  write the learned scenes as a fuzzyDL knowledge base
 
 Exit status: 0 success, 1 an expectation failed, 2 a usage or input error (with one message).
 """
@@ -18,6 +19,7 @@ from pathlib import Path
 from dialogue import hooks, paths
 from dialogue.chat import chat
 from dialogue.errors import DialogueError
+from dialogue.fuzzydl_export import write_knowledge_base
 from dialogue.manager import DialogueManager
 from dialogue.memory import IN_MEMORY, SceneMemory
 from dialogue.script import ScriptResult, play
@@ -27,7 +29,7 @@ from reasoner import ScenechatError
 
 USAGE_ERROR = 2
 EXPECTATION_FAILED = 1
-COMMANDS = ("chat", "run", "review")
+COMMANDS = ("chat", "run", "review", "export")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -78,6 +80,19 @@ def _review(options: argparse.Namespace) -> int:
         raise DialogueError("the recording plugin (viz) is not installed; reinstall scenechat")
     status: int = review(Path(options.recording))  # type: ignore[assignment]
     return status
+
+
+def _export(options: argparse.Namespace) -> int:
+    memory_path = options.memory or str(paths.default_memory())
+    if memory_path != IN_MEMORY and not Path(memory_path).is_file():
+        raise DialogueError(f"memory {memory_path}: no such file; nothing to export")
+    memory = SceneMemory.open(memory_path)
+    try:
+        count = write_knowledge_base(memory, Path(options.fuzzydl))
+    finally:
+        memory.close()
+    print(f"wrote {count} scene{'s' if count != 1 else ''} to {options.fuzzydl}", file=sys.stderr)
+    return 0
 
 
 # -- pieces --------------------------------------------------------------------------------
@@ -189,6 +204,12 @@ def _parser() -> argparse.ArgumentParser:
     review_parser = commands.add_parser("review", help="summarise a recorded session")
     review_parser.add_argument("recording", metavar="FILE.rrd")
     review_parser.set_defaults(handler=_review)
+    export_parser = commands.add_parser("export", help="write the memory for another reasoner")
+    export_parser.add_argument(
+        "--fuzzydl", metavar="PATH", required=True, help="write a fuzzyDL knowledge base here"
+    )
+    export_parser.add_argument("--memory", metavar="PATH", help="the memory to export")
+    export_parser.set_defaults(handler=_export)
     return parser
 
 

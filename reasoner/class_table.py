@@ -41,6 +41,9 @@ class _Buffers:
     upper: FloatArray
     mask: BoolArray
     bits: WordArray
+    offset: FloatArray  # lower where the class has the feature, -1 elsewhere
+    width: FloatArray  # upper - lower where that is > 0, 1 elsewhere
+    irregular: BoolArray  # the row has a step (lower == upper) shoulder
     names: list[str]
     used: int = 0
 
@@ -52,6 +55,9 @@ class _Buffers:
             upper=np.zeros((rows, columns)),
             mask=np.zeros((rows, columns), dtype=bool),
             bits=np.zeros((rows, words), dtype=np.uint64),
+            offset=np.full((rows, columns), -1.0),
+            width=np.ones((rows, columns)),
+            irregular=np.zeros(rows, dtype=bool),
             names=[],
         )
 
@@ -67,6 +73,9 @@ class _Buffers:
         new.upper[:rows, :cap_columns] = self.upper[:rows]
         new.mask[:rows, :cap_columns] = self.mask[:rows]
         new.bits[:rows] = _pack(new.mask[:rows])
+        new.offset[:rows, :cap_columns] = self.offset[:rows]
+        new.width[:rows, :cap_columns] = self.width[:rows]
+        new.irregular[:rows] = self.irregular[:rows]
         new.names = self.names[:rows]
         new.used = rows
         return new
@@ -111,6 +120,7 @@ class ClassTable:
         buffers.upper[row_index, column_index] = [upper for _, _, upper in flat]
         buffers.mask[row_index, column_index] = True
         buffers.bits[: len(rows)] = _pack(buffers.mask[: len(rows)])
+        _derive(buffers, slice(0, len(rows)))
         buffers.names = list(names)
         buffers.used = len(rows)
         return cls(features, columns, len(rows), np.ones(len(rows), dtype=bool), buffers)
@@ -130,6 +140,7 @@ class ClassTable:
             buffers.lower[row, j], buffers.upper[row, j] = shoulder.lower, shoulder.upper
             buffers.mask[row, j] = True
         buffers.bits[row] = _pack(buffers.mask[row : row + 1])[0]
+        _derive(buffers, slice(row, row + 1))
         buffers.names.append(name)
         buffers.used = row + 1
         alive = np.append(self.alive, True)
@@ -218,6 +229,15 @@ class ClassTable:
         return features, {**self.columns, **{f: len(self.features) + i for i, f in enumerate(new)}}
 
 
+def _derive(buffers: _Buffers, rows: slice) -> None:
+    """The arrays of the fast recognition path, for freshly written rows."""
+    lower, upper, mask = buffers.lower[rows], buffers.upper[rows], buffers.mask[rows]
+    ramp = mask & (upper > lower)
+    buffers.offset[rows] = np.where(mask, lower, -1.0)
+    buffers.width[rows] = np.where(ramp, upper - lower, 1.0)
+    buffers.irregular[rows] = np.any(mask & ~ramp, axis=1)
+
+
 def _pack(mask: BoolArray) -> WordArray:
     """Boolean rows -> rows of little-endian 64-bit words."""
     rows, columns = mask.shape
@@ -228,25 +248,57 @@ def _pack(mask: BoolArray) -> WordArray:
     return packed.view(np.uint64).reshape(rows, words)
 
 
+DENSE_SHARE = 0.25
+"""Above this share of candidate rows, evaluating every row beats gathering the candidates."""
+
+
 def recognition_degrees(table: ClassTable, individual: SceneIndividual) -> FloatArray:
     """deg(S in C) for every row of the table (0 for dead rows), in row order.
 
     Min over the class's features of its shoulder at the scene's count; a feature the scene
-    lacks gives 0, so only classes whose features the scene all has are evaluated, and only on
-    the scene's columns. Scene features the class does not mention are ignored.
+    lacks gives 0, so only classes whose features the scene all has are candidates. Scene
+    features a class does not mention are ignored.
+
+    For ramps, min_f clip((x_f - a_f) / w_f, 0, 1) = clip(min_f (x_f - a_f) / w_f, 0, 1), and a
+    feature outside the class contributes (x + 1) / 1 >= 1: one subtraction, one division and
+    one min per cell, the division keeping a count at the apex at exactly 1. Rows with a step
+    shoulder (only hand-written or fuzzyDL classes have them) take the general path.
     """
     degrees = np.zeros(table.rows)
     if table.rows == 0:
         return degrees
     columns, words = table.query(individual)
-    candidates = np.flatnonzero(table.within(words))
-    if candidates.size == 0:
-        return degrees
-    values = np.array([individual[table.features[j]] for j in columns], dtype=float)
-    grid = np.ix_(candidates, columns)
-    shoulders = shoulder_values(table.lower()[grid], table.upper()[grid], values[None, :])
-    degrees[candidates] = np.where(table.mask()[grid], shoulders, 1.0).min(axis=1, initial=1.0)
+    candidates = table.within(words)
+    irregular = table._buffers.irregular[: table.rows]
+    regular = np.flatnonzero(candidates & ~irregular)
+    if regular.size:
+        degrees[regular] = _ramp_degrees(table, individual, regular)
+    exceptional = np.flatnonzero(candidates & irregular)
+    if exceptional.size:
+        degrees[exceptional] = _general_degrees(table, individual, exceptional, columns)
     return degrees
+
+
+def _ramp_degrees(table: ClassTable, individual: SceneIndividual, rows: IntArray) -> FloatArray:
+    n, f = table.rows, len(table.features)
+    x = np.array([individual.get(feature, 0.0) for feature in table.features])
+    offset, width = table._buffers.offset[:n, :f], table._buffers.width[:n, :f]
+    if rows.size >= DENSE_SHARE * n:
+        lowest = ((x - offset) / width).min(axis=1, initial=1.0)[rows]
+    else:
+        lowest = ((x - offset[rows]) / width[rows]).min(axis=1, initial=1.0)
+    result: FloatArray = np.clip(lowest, 0.0, 1.0)
+    return result
+
+
+def _general_degrees(
+    table: ClassTable, individual: SceneIndividual, rows: IntArray, columns: IntArray
+) -> FloatArray:
+    values = np.array([individual[table.features[j]] for j in columns], dtype=float)
+    grid = np.ix_(rows, columns)
+    shoulders = shoulder_values(table.lower()[grid], table.upper()[grid], values[None, :])
+    result: FloatArray = np.where(table.mask()[grid], shoulders, 1.0).min(axis=1, initial=1.0)
+    return result
 
 
 def ranked(table: ClassTable, degrees: FloatArray) -> list[tuple[str, float]]:

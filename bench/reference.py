@@ -1,0 +1,143 @@
+"""scenechat against the reference reasoner, fuzzy-dl-owl2 (fuzzyDL's Python port, with CBC).
+
+Both get the same knowledge base: the paper's three scenes plus random ones, learned as classes
+(phi = 0.5), with every example as an individual. Each (example, class) pair is asked of both:
+fuzzyDL answers `min-instance?` one query at a time through its MILP solver; scenechat answers
+all classes for an example in one pass. Reported: time per query for each, the ratio, and the
+largest difference between their degrees (fuzzyDL answers to 4 decimals).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import tempfile
+import time
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bench import workload
+from bench.timing import median_ms, print_table
+from dialogue import IN_MEMORY, SceneMemory
+from dialogue.fuzzydl_export import example_name, scene_identifiers, write_knowledge_base
+from reasoner import SceneIndividual, recognition_degrees
+
+CONFIG = (
+    "[DEFAULT]\ndebugPrint = False\nepsilon = 0.001\nmaxIndividuals = -1\n"
+    "owlAnnotationLabel = fuzzyLabel\nmilpProvider = pulp\n"
+)
+PAPER = (
+    {"hasBookRight": 0.8},
+    {"hasBookRight": 1.2, "hasCupRight": 0.5},
+    {"hasBookRight": 1.0, "hasCupRight": 0.7},
+)
+
+
+def _memory(scenes: int) -> SceneMemory:
+    memory = SceneMemory.open(IN_MEMORY)
+    examples = [SceneIndividual.of(p) for p in PAPER] + [
+        SceneIndividual.of(dict(list(s.items())[:8]))  # fuzzyDL's cost grows fast with features
+        for s in workload.scenes(max(0, scenes - len(PAPER)), kind="typical", seed=7)
+    ]
+    memory.learn_many((f"Scene{i + 1}", e) for i, e in enumerate(examples))
+    return memory
+
+
+def run(*, scenes: int) -> dict[str, Any]:
+    from fuzzy_dl_owl2.fuzzydl.parser import DLParserFast  # noqa: PLC0415 - optional, slow import
+
+    memory = _memory(scenes)
+    concepts = scene_identifiers(memory)
+    pairs = [
+        (example_name(concepts[name], 1), concepts[other], name, other)
+        for name in memory.names()
+        for other in memory.names()
+    ]
+    ours = {
+        name: dict(
+            zip(
+                memory.table.names,
+                recognition_degrees(memory.table, memory.examples(name)[0]),
+                strict=True,
+            )
+        )
+        for name in memory.names()
+    }
+    our_ms = np.mean(
+        [
+            median_ms(partial(recognition_degrees, memory.table, memory.examples(n)[0]), repeats=50)
+            for n in memory.names()
+        ]
+    ) / len(memory)
+    with tempfile.TemporaryDirectory() as folder, _cwd(Path(folder)):
+        Path("CONFIG.ini").write_text(CONFIG)
+        path = Path("memory.fdl")
+        write_knowledge_base(memory, path)
+        path.write_text(
+            path.read_text() + "".join(f"(min-instance? {i} {c})\n" for i, c, _, _ in pairs)
+        )
+        with contextlib.redirect_stdout(io.StringIO()):
+            started = time.perf_counter()
+            kb, queries = DLParserFast.get_kb(str(path))
+            kb.solve_kb()
+            load_ms = (time.perf_counter() - started) * 1000
+            answers, times = [], []
+            for query in queries:
+                t0 = time.perf_counter()
+                answers.append(float(query.solve(kb).get_solution()))
+                times.append((time.perf_counter() - t0) * 1000)
+    worst = max(abs(a - ours[n][o]) for a, (_, _, n, o) in zip(answers, pairs, strict=True))
+    result = {
+        "scenes": len(memory),
+        "queries": len(pairs),
+        "fuzzydl_load_ms": load_ms,
+        "fuzzydl_query_ms": float(np.median(times)),
+        "scenechat_query_ms": float(our_ms),
+        "ratio": float(np.median(times)) / float(our_ms),
+        "max_abs_difference": worst,
+        "agree": worst <= 1e-3,
+    }
+    print_table(
+        "fuzzy-dl-owl2 (CBC) against scenechat on the same knowledge base (median ms per query)",
+        [
+            "scenes",
+            "queries",
+            "fuzzyDL load",
+            "fuzzyDL query",
+            "scenechat query",
+            "ratio",
+            "max |diff|",
+            "agree",
+        ],
+        [
+            [
+                result[k]
+                for k in (
+                    "scenes",
+                    "queries",
+                    "fuzzydl_load_ms",
+                    "fuzzydl_query_ms",
+                    "scenechat_query_ms",
+                    "ratio",
+                    "max_abs_difference",
+                    "agree",
+                )
+            ]
+        ],
+    )
+    return result
+
+
+@contextlib.contextmanager
+def _cwd(folder: Path) -> Any:
+    """fuzzy-dl-owl2 reads CONFIG.ini from the working directory."""
+    previous = Path.cwd()
+    os.chdir(folder)
+    try:
+        yield
+    finally:
+        os.chdir(previous)
