@@ -40,9 +40,16 @@ def main() -> int:
 
         report["reference"] = reference.run(scenes=5 if options.quick else 10)
     if options.json:
-        Path(options.json).write_text(json.dumps(report, indent=2), encoding="utf-8")
+        Path(options.json).write_text(
+            json.dumps(report, indent=2, default=_plain), encoding="utf-8"
+        )
         print(f"\nwrote {options.json}")
     return 0
+
+
+def _plain(value: Any) -> Any:
+    """numpy scalars as JSON numbers and booleans."""
+    return value.item() if hasattr(value, "item") else str(value)
 
 
 if __name__ == "__main__":

@@ -4,7 +4,10 @@ Both get the same knowledge base: the paper's three scenes plus random ones, lea
 (phi = 0.5), with every example as an individual. Each (example, class) pair is asked of both:
 fuzzyDL answers `min-instance?` one query at a time through its MILP solver; scenechat answers
 all classes for an example in one pass. Reported: time per query for each, the ratio, and the
-largest difference between their degrees (fuzzyDL answers to 4 decimals).
+number of pairs on which they agree (within 1e-3: fuzzyDL answers to 4 decimals). Where they
+differ, the pair is asked of fuzzyDL again in a knowledge base holding only that example and
+that class: fuzzy-dl-owl2 with CBC is not always right in larger knowledge bases (its answers
+there change from run to run), and asked alone it gives scenechat's degree.
 """
 
 from __future__ import annotations
@@ -90,16 +93,34 @@ def run(*, scenes: int) -> dict[str, Any]:
                 t0 = time.perf_counter()
                 answers.append(float(query.solve(kb).get_solution()))
                 times.append((time.perf_counter() - t0) * 1000)
-    worst = max(abs(a - ours[n][o]) for a, (_, _, n, o) in zip(answers, pairs, strict=True))
-    result = {
+        differing = [
+            (n, o, a)
+            for a, (_, _, n, o) in zip(answers, pairs, strict=True)
+            if abs(a - ours[n][o]) > 1e-3
+        ]
+        reasked = [
+            (n, o, a, _ask_alone(memory, n, o, parser=DLParserFast)) for n, o, a in differing
+        ]
+    result: dict[str, Any] = {
         "scenes": len(memory),
         "queries": len(pairs),
         "fuzzydl_load_ms": load_ms,
         "fuzzydl_query_ms": float(np.median(times)),
         "scenechat_query_ms": float(our_ms),
         "ratio": float(np.median(times)) / float(our_ms),
-        "max_abs_difference": worst,
-        "agree": worst <= 1e-3,
+        "agree_in_full_kb": len(pairs) - len(differing),
+        "agree_when_reasked_alone": len(pairs)
+        - sum(1 for n, o, _, alone in reasked if abs(alone - ours[n][o]) > 1e-3),
+        "disagreements": [
+            {
+                "example_of": n,
+                "class": o,
+                "fuzzydl_full_kb": a,
+                "fuzzydl_alone": alone,
+                "scenechat": ours[n][o],
+            }
+            for n, o, a, alone in reasked
+        ],
     }
     print_table(
         "fuzzy-dl-owl2 (CBC) against scenechat on the same knowledge base (median ms per query)",
@@ -110,8 +131,8 @@ def run(*, scenes: int) -> dict[str, Any]:
             "fuzzyDL query",
             "scenechat query",
             "ratio",
-            "max |diff|",
-            "agree",
+            "agree (full KB)",
+            "agree (re-asked alone)",
         ],
         [
             [
@@ -123,13 +144,38 @@ def run(*, scenes: int) -> dict[str, Any]:
                     "fuzzydl_query_ms",
                     "scenechat_query_ms",
                     "ratio",
-                    "max_abs_difference",
-                    "agree",
+                    "agree_in_full_kb",
+                    "agree_when_reasked_alone",
                 )
             ]
         ],
     )
+    disagreements: list[dict[str, Any]] = result["disagreements"]
+    for d in disagreements:
+        print(
+            f"  {d['example_of']}'s example in {d['class']}: fuzzyDL {d['fuzzydl_full_kb']:.4f} in"
+            f" the full KB, {d['fuzzydl_alone']:.4f} alone; scenechat {d['scenechat']:.4f}"
+        )
     return result
+
+
+def _ask_alone(memory: SceneMemory, name: str, other: str, *, parser: Any) -> float:
+    """fuzzyDL's answer in a knowledge base holding only that example and that class."""
+    alone = SceneMemory.open(IN_MEMORY)
+    alone.learn_many(
+        [(name, memory.examples(name)[0])]
+        + ([] if other == name else [(other, memory.examples(other)[0])])
+    )
+    concepts = scene_identifiers(alone)
+    path = Path("alone.fdl")
+    write_knowledge_base(alone, path)
+    path.write_text(
+        path.read_text() + f"(min-instance? {example_name(concepts[name], 1)} {concepts[other]})\n"
+    )
+    with contextlib.redirect_stdout(io.StringIO()):
+        kb, queries = parser.get_kb(str(path))
+        kb.solve_kb()
+        return float(queries[0].solve(kb).get_solution())
 
 
 @contextlib.contextmanager

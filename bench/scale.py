@@ -132,7 +132,7 @@ def _targets_met(
 ) -> bool | None:
     if size != 10_000:
         return None
-    return (
+    return bool(
         recognise_ms <= TARGETS_MS[(kind, "recognise")]
         and learn_ms <= TARGETS_MS[(kind, "learn")]
         and opened["open_s"] + opened["hierarchy_load_s"] <= OPEN_TARGET_S

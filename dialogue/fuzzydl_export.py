@@ -3,7 +3,10 @@
 Other tools (fuzzyDL itself, its Python port fuzzy-dl-owl2) can then reason over what the robot
 learned. The knowledge base uses Zadeh logic, a functional datatype role with a range per
 feature, one `right-shoulder` concept per class feature, a `g-and` (min) concept per scene,
-and every taught example as an individual with its counts. A `min-instance?` query of an example
+and every taught example as an individual with its counts. A feature an example lacks is
+asserted as 0: under fuzzyDL's open world an unasserted value would be left free (and the
+reasoner then gives the concept's other restrictions alone), while scenechat's semantics, like
+fuzzy_sit's, reads a missing feature as a count of 0. A `min-instance?` query of an example
 against a class gives the degree scenechat computes for it.
 
 Scene names become identifiers (`reading desk` -> `reading_desk`); a comment at the top of
@@ -88,5 +91,6 @@ def _lines(memory: SceneMemory) -> Iterator[str]:
         yield f"(define-concept {concept} (g-and {' '.join(parts)}))"
     for name, concept in scenes:
         for k, example in enumerate(examples[name], start=1):
-            for feature, count in example.items():
+            for feature in sorted(features):  # absent means 0: said, so no reasoner guesses
+                count = example.get(feature, 0.0)
                 yield f"(instance {example_name(concept, k)} (= {feature} {count!r}))"

@@ -194,3 +194,18 @@ def test_renaming_onto_a_taken_name_is_refused(tmp_path: Path) -> None:
     with pytest.raises(SceneNameError, match="exists already"):
         memory.rename("Scene1", "scene2")
     assert memory.rename("Scene1", "SCENE1") == ("Scene1", "SCENE1")
+
+
+def test_session_settings_apply_to_new_classes_and_recognition_only(tmp_path: Path) -> None:
+    """Made with phi .5, opened with phi .3 and theta .6: old classes keep their shoulders."""
+    path = tmp_path / "m.sqlite"
+    taught(path).close()
+    session = SceneMemory.open(path, fuzziness=0.3, threshold=0.6)
+    assert (session.settings.fuzziness, session.settings.threshold) == (0.3, 0.6)
+    assert session.scene_class("Scene1")["hasBookRight"] == Shoulder(0.4, 0.8)
+    session.learn("Scene4", SceneIndividual.of({"hasCupLeft": 1.0}))
+    assert session.scene_class("Scene4")["hasCupLeft"] == Shoulder(0.7, 1.0)
+    session.close()
+    reopened = SceneMemory.open(path)
+    assert (reopened.settings.fuzziness, reopened.settings.threshold) == (0.5, 0.97)
+    assert reopened.overridden() == []
