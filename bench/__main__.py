@@ -17,11 +17,14 @@ def main() -> int:
     parser = argparse.ArgumentParser(prog="python -m bench", description=__doc__)
     parser.add_argument("--quick", action="store_true", help="smaller sizes for a first look")
     parser.add_argument(
-        "--only", nargs="+", choices=["scale", "m1", "reference"], help="run only these groups"
+        "--only",
+        nargs="+",
+        choices=["scale", "m1", "reference", "recording"],
+        help="run only these groups",
     )
     parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
     options = parser.parse_args()
-    groups = options.only or ["scale", "m1", "reference"]
+    groups = options.only or ["scale", "m1", "reference", "recording"]
     report: dict[str, Any] = {
         "machine": {
             "python": sys.version.split()[0],
@@ -39,6 +42,10 @@ def main() -> int:
         from bench import reference  # noqa: PLC0415 - needs the optional fuzzy-dl-owl2
 
         report["reference"] = reference.run(scenes=5 if options.quick else 10)
+    if "recording" in groups:
+        from bench import recording  # noqa: PLC0415 - imports rerun
+
+        report["recording"] = recording.run([20, 200])
     if options.json:
         Path(options.json).write_text(
             json.dumps(report, indent=2, default=_plain), encoding="utf-8"

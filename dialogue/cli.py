@@ -78,7 +78,7 @@ def _review(options: argparse.Namespace) -> int:
     review = hooks.plugin("review")
     if review is None:
         raise DialogueError("the recording plugin (viz) is not installed; reinstall scenechat")
-    status: int = review(Path(options.recording))  # type: ignore[assignment]
+    status: int = review(Path(options.recording), web=options.web, port=options.port)  # type: ignore[assignment]
     return status
 
 
@@ -131,7 +131,7 @@ def _recorder(options: argparse.Namespace) -> hooks.Recording | None:
         print("scenechat: recording plugin not installed; not recording", file=sys.stderr)
         return None
     path = None if options.no_record else Path(options.record or paths.default_recording())
-    return factory(path, connect_url=connect)
+    return factory(path, connect_url=connect, arrows_above=options.arrows_above)
 
 
 def _percepts(option: str | None) -> tuple[Frame, str]:
@@ -174,6 +174,16 @@ def _unit_interval(text: str) -> float:
     return value
 
 
+def _degree(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a degree in [0, 1], got {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected a degree in [0, 1], got {text!r}")
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="scenechat",
@@ -195,6 +205,13 @@ def _parser() -> argparse.ArgumentParser:
         "--threshold", type=_unit_interval, metavar="THETA", help="theta, default 0.97"
     )
     shared.add_argument("--json", action="store_true", help="print one JSON object per turn")
+    shared.add_argument(
+        "--arrows-above",
+        type=_degree,
+        default=0.1,
+        metavar="DEGREE",
+        help="draw relations above this degree as arrows in the recording (default 0.1)",
+    )
     chat_parser = commands.add_parser("chat", parents=[shared], help="talk to the robot")
     chat_parser.add_argument("--connect", metavar="URL", help="stream to a running rerun viewer")
     chat_parser.set_defaults(handler=_chat)
@@ -203,6 +220,12 @@ def _parser() -> argparse.ArgumentParser:
     run_parser.set_defaults(handler=_run)
     review_parser = commands.add_parser("review", help="summarise a recorded session")
     review_parser.add_argument("recording", metavar="FILE.rrd")
+    review_parser.add_argument(
+        "--web", action="store_true", help="serve the web viewer for it on 127.0.0.1 instead"
+    )
+    review_parser.add_argument(
+        "--port", type=int, default=9090, help="web viewer port (default 9090; gRPC on port+1)"
+    )
     review_parser.set_defaults(handler=_review)
     export_parser = commands.add_parser("export", help="write the memory for another reasoner")
     export_parser.add_argument(

@@ -27,7 +27,12 @@ class Recording(Protocol):
 
 class RecorderFactory(Protocol):
     def __call__(
-        self, path: Path | None, *, connect_url: str | None = None, strict: bool = False
+        self,
+        path: Path | None,
+        *,
+        connect_url: str | None = None,
+        strict: bool = False,
+        arrows_above: float = 0.1,
     ) -> Recording: ...
 
 

@@ -21,6 +21,7 @@ from dialogue.understanding import MAX_NAME_CHARS, MAX_UTTERANCE_CHARS, Request,
 from grounding import Frame, GroundedScene, demo_frame, ground
 from reasoner import (
     GeneralisationError,
+    Hierarchy,
     ScenechatError,
     SceneIndividual,
     ranked,
@@ -40,6 +41,7 @@ class DialogueManager:
         self.finished = False
         self._observers: list[Observer] = []
         self._pending: tuple[str, SceneIndividual] | None = None  # a widening awaiting yes/no
+        self._notified_version = -1  # observers are first told everything
 
     # -- front-end API -------------------------------------------------------------------
     def observe(self, observer: Observer) -> None:
@@ -310,13 +312,16 @@ class DialogueManager:
     def _notify(self, turn: Turn) -> None:
         if not self._observers:
             return
+        changed = self._notified_version != self.memory.version
+        self._notified_version = self.memory.version
         event = TurnEvent(
             turn=turn,
             world=self.world,
             scene_names=self.memory.names(),
-            hierarchy=self.memory.hierarchy,
+            hierarchy=self.memory.hierarchy if changed else Hierarchy(),
             degrees=self._degrees(),
-            changed_class=self.memory.scene_class(turn.learned) if turn.learned else None,
+            knowledge_changed=changed,
+            class_of=self.memory.scene_class,
         )
         for observer in list(self._observers):
             try:

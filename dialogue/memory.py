@@ -134,6 +134,8 @@ class SceneMemory:
         self._table = ClassTable.empty()
         self._pairs: PairBuffer | None = None  # read from the file on first use
         self._snapshot: Hierarchy | None = None
+        self.version = 0
+        """Counts the changes made through this object, so observers can tell what changed."""
         self._load()
 
     @classmethod
@@ -406,7 +408,7 @@ class SceneMemory:
         self._ids[new], self._rows[new], self._spelling[new.casefold()] = scene_id, new_row, new
         self._table = table
         self._ids = dict(sorted(self._ids.items(), key=lambda item: item[1]))
-        self._snapshot = None  # pairs are kept by scene id: only the labels change
+        self._changed()  # pairs are kept by scene id: only the labels change
 
     def _add_pairs(self, pairs: dict[Pair, float]) -> None:
         if self._pairs is not None and pairs:
@@ -415,12 +417,16 @@ class SceneMemory:
                 [self._ids[b] for _, b in pairs],
                 list(pairs.values()),
             )
+        self._changed()
+
+    def _changed(self) -> None:
         self._snapshot = None
+        self.version += 1
 
     def _drop_pairs(self, scene_id: int) -> None:
         if self._pairs is not None:
             self._pairs.drop_involving(scene_id)
-        self._snapshot = None
+        self._changed()
 
     def _compact_if_sparse(self) -> None:
         """Drop dead rows once they outnumber the live ones (row indices are rebuilt)."""

@@ -6,7 +6,7 @@ to draw it, so that they never have to reach into the manager.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -81,5 +81,7 @@ class TurnEvent:
     hierarchy: Hierarchy
     degrees: Mapping[str, float]
     """The current scene's degree in every learned class (0 included)."""
-    changed_class: SceneClass | None = None
-    """The class of `turn.learned` as it now stands, when the turn taught one."""
+    knowledge_changed: bool = True
+    """Whether the learned scenes or the hierarchy changed since the previous event."""
+    class_of: Callable[[str], SceneClass] | None = None
+    """The class a learned scene now has (read on demand)."""

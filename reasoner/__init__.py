@@ -20,7 +20,14 @@ from reasoner.errors import (
     ScenechatError,
     ShoulderError,
 )
-from reasoner.hierarchy import Hierarchy, extended, hierarchy_of, pairs_with
+from reasoner.hierarchy import (
+    Hierarchy,
+    chain_degree,
+    extended,
+    hierarchy_of,
+    pairs_with,
+    reduced,
+)
 from reasoner.individual import SceneIndividual, feature_name
 from reasoner.scene_class import (
     DEFAULT_FUZZINESS,
@@ -52,6 +59,7 @@ __all__ = [
     "ScenechatError",
     "Shoulder",
     "ShoulderError",
+    "chain_degree",
     "check_fuzziness",
     "check_threshold",
     "extended",
@@ -62,6 +70,7 @@ __all__ = [
     "pairs_with",
     "ranked",
     "recognition_degrees",
+    "reduced",
     "scene_individual",
     "shoulder_gap",
     "shoulder_values",

@@ -99,3 +99,35 @@ def hierarchy_of(table: ClassTable) -> Hierarchy:
     for row in table.live_rows():
         pairs.update(pairs_with(table, int(row)))
     return Hierarchy.from_pairs(pairs)
+
+
+def chain_degree(first: float, second: float) -> float:
+    """What A ⊑ B and B ⊑ C guarantee for A ⊑ C: the Lukasiewicz t-norm, max(0, a + b - 1).
+
+    It is sound for Lukasiewicz subsumption (deg(A ⊑ C) is never below it), so a chain that
+    reaches the direct degree explains the direct edge completely.
+    """
+    return max(0.0, first + second - 1.0)
+
+
+def reduced(hierarchy: Mapping[Pair, float]) -> dict[Pair, float]:
+    """The readable hierarchy: every pair but those a two-step chain explains.
+
+    A -> C is hidden when some B has A -> B and B -> C, both still shown, with
+    chain_degree(A ⊑ B, B ⊑ C) at least deg(A ⊑ C): the chain already says everything the direct
+    edge says. Edges are considered in name order and a chain may only use edges still shown, so
+    classes that subsume each other fully (a cycle) keep enough edges to stay connected: every
+    hidden edge can be recovered by following shown arrows.
+    """
+    kept = dict(hierarchy)
+    above: dict[str, dict[str, float]] = {}
+    for (sub, sup), degree in kept.items():
+        above.setdefault(sub, {})[sup] = degree
+    for sub, sup in sorted(kept):
+        degree = kept[(sub, sup)]
+        for middle, first in above[sub].items():
+            second = above.get(middle, {}).get(sup)
+            if middle != sup and second is not None and chain_degree(first, second) >= degree:
+                del kept[(sub, sup)], above[sub][sup]
+                break
+    return kept

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 os.environ.setdefault("CI", "1")  # rerun: no analytics from tests
+os.environ["SCENECHAT_RERUN_STRICT"] = "1"  # recordings made by the tests use strict mode
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 DATA = Path(__file__).resolve().parent / "data"
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -104,7 +105,8 @@ def test_review_tells_the_session(paper_recording: Path) -> None:
     assert result.returncode == 0, result.stderr
     assert "[2] you: this is Scene1" in result.stdout
     assert "# Scene2" in result.stdout
-    assert "Scene3 -> Scene2" in result.stdout
+    assert "Scene3 ⊑ Scene2: 0.6667" in result.stdout
+    assert "Turn timings (ms)" in result.stdout
 
 
 def test_an_unwritable_recording_warns_once_and_the_conversation_goes_on(tmp_path: Path) -> None:
@@ -169,3 +171,184 @@ def test_the_recorder_works_under_rerun_strict_mode(tmp_path: Path) -> None:
     recorder.close()
     assert recorder.failed is None
     assert len(transcript(path)) == 10
+
+
+def blueprint_views(recording: Path) -> dict[str, tuple[str, str]]:
+    """View name -> (view class, origin), read from the blueprint stored in the file."""
+    reader = RrdReader(str(recording))
+    views: dict[str, dict[str, object]] = {}
+    for chunk in reader.stream(store=reader.blueprints()[0]).to_chunks():
+        batch = chunk.to_record_batch()
+        entity = batch.schema.metadata.get(b"rerun:entity_path", b"").decode()
+        if entity.startswith("/view/") and "ViewBlueprint:class_identifier" in batch.schema.names:
+            views[entity] = {
+                n: batch.column(n).to_pylist()[-1][0] for n in batch.schema.names if ":" in n
+            }
+    return {
+        str(v["ViewBlueprint:display_name"]): (
+            str(v["ViewBlueprint:class_identifier"]),
+            str(v["ViewBlueprint:space_origin"]),
+        )
+        for v in views.values()
+    }
+
+
+def test_the_default_blueprint_shows_world_hierarchy_dialogue_and_degrees(
+    paper_recording: Path,
+) -> None:
+    views = blueprint_views(paper_recording)
+    assert views["Table"] == ("3D", "/world")
+    assert views["Scene hierarchy"] == ("Graph", "/hierarchy/reduced")
+    assert views["Every subsumption"] == ("Graph", "/hierarchy")
+    assert views["Dialogue"] == ("TextLog", "/dialogue")
+    assert views["Recognition degrees"] == ("TimeSeries", "/recognition")
+
+
+def test_hierarchy_edges_carry_their_degrees(paper_recording: Path) -> None:
+    rows = entity_rows(paper_recording, paths.HIERARCHY, ("GraphEdges:edges", "edge_degrees"))
+    last = rows[-1].values
+    degrees = {
+        (e["first"], e["second"]): d
+        for e, d in zip(last["GraphEdges:edges"], last["edge_degrees"], strict=True)
+    }
+    assert degrees == pytest.approx(
+        {
+            ("Scene2", "Scene1"): 1,
+            ("Scene3", "Scene1"): 1,
+            ("Scene2", "Scene3"): 3 / 7,
+            ("Scene3", "Scene2"): 2 / 3,
+        }
+    )
+
+
+def test_the_reduced_view_labels_its_edges_with_degrees(paper_recording: Path) -> None:
+    rows = entity_rows(
+        paper_recording, paths.REDUCED_HIERARCHY, ("GraphNodes:node_ids", "GraphNodes:labels")
+    )
+    nodes = dict(
+        zip(
+            rows[-1].values["GraphNodes:node_ids"],
+            rows[-1].values["GraphNodes:labels"],
+            strict=True,
+        )
+    )
+    assert nodes["Scene3 ⊑ Scene2"] == "0.67"
+    assert nodes["Scene2 ⊑ Scene3"] == "0.43"
+    assert nodes["Scene1"] == "Scene1"
+
+
+def test_the_world_is_drawn_only_when_the_percepts_change(paper_recording: Path) -> None:
+    """paper.txt sets the percepts 6 times; 10 turns follow them."""
+    turns = [row.turn for row in entity_rows(paper_recording, paths.OBJECTS, ("Boxes3D:labels",))]
+    assert turns == [1, 3, 5, 7, 8, 9]
+
+
+def test_class_documents_follow_forget_and_rename(tmp_path: Path) -> None:
+    script = tmp_path / "changes.txt"
+    script.write_text("this is a desk\nrename desk to study\nforget study\nundo\n")
+    path = tmp_path / "changes.rrd"
+    assert (
+        scenechat("run", str(script), "--memory", ":memory:", "--record", str(path)).returncode == 0
+    )
+    desk = entity_rows(path, "/classes/desk", ("TextDocument:text",))
+    assert [row.turn for row in desk] == [1]
+    assert desk[0].values["TextDocument:text"][0].startswith("# desk")
+    cleared = entity_rows(path, "/classes/desk", ("Clear:is_recursive",))
+    assert [row.turn for row in cleared] == [2]
+    study = entity_rows(path, "/classes/study", ("TextDocument:text",))
+    assert [row.turn for row in study] == [2, 4]  # renamed, then back after undoing the forget
+
+
+def test_arrows_are_drawn_above_the_display_threshold(tmp_path: Path) -> None:
+    frame = tmp_path / "frame.json"
+    frame.write_text(
+        '{"objects": [{"id": "A", "types": {"Book": 1}, "position": [0, 0, 0]},'
+        ' {"id": "B", "types": {"Cup": 1}, "position": [0.3, 0, 0]}],'
+        ' "relations": [{"relation": "right_of", "reference": "A", "target": "B", "degree": 0.9},'
+        ' {"relation": "near", "reference": "A", "target": "B", "degree": 0.05}]}'
+    )
+    labels = {}
+    for threshold in ("0.1", "0"):
+        path = tmp_path / f"arrows-{threshold}.rrd"
+        result = scenechat(
+            "--percepts",
+            str(frame),
+            "--memory",
+            ":memory:",
+            "--record",
+            str(path),
+            "--arrows-above",
+            threshold,
+            stdin="what is this?\n",
+        )
+        assert result.returncode == 0, result.stderr
+        labels[threshold] = entity_rows(path, paths.RELATIONS, ("Arrows3D:labels",))[0].values[
+            "Arrows3D:labels"
+        ]
+    assert labels["0.1"] == ["right_of 0.90"]
+    assert labels["0"] == ["right_of 0.90", "near 0.05"]
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port: int = probe.getsockname()[1]
+        return port
+
+
+def listening_addresses(port: int) -> set[str]:
+    """Local addresses with a socket listening on `port` (IPv4), from /proc/net/tcp."""
+    found = set()
+    for line in Path("/proc/net/tcp").read_text().splitlines()[1:]:
+        local, state = line.split()[1], line.split()[3]
+        address, hex_port = local.split(":")
+        if state == "0A" and int(hex_port, 16) == port:
+            found.add(socket.inet_ntoa(bytes.fromhex(address)[::-1]))
+    return found
+
+
+def test_review_web_serves_the_viewer_on_loopback_only(paper_recording: Path) -> None:
+    port = free_port()
+    script = Path(sys.executable).with_name("scenechat")
+    process = subprocess.Popen(
+        [str(script), "review", str(paper_recording), "--web", "--port", str(port)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 30
+        while not listening_addresses(port) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert listening_addresses(port) == {"127.0.0.1"}
+        assert listening_addresses(port + 1) == {"127.0.0.1"}
+    finally:
+        process.terminate()
+        process.wait(timeout=30)
+
+
+def test_chat_connect_streams_to_a_running_viewer_server() -> None:
+    port = free_port()
+    rerun = Path(sys.executable).with_name("rerun")
+    server = subprocess.Popen(
+        [str(rerun), "--serve-grpc", "--bind", "127.0.0.1", "--port", str(port)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 30
+        while not listening_addresses(port) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        result = scenechat(
+            "chat",
+            "--memory",
+            ":memory:",
+            "--connect",
+            f"rerun+http://127.0.0.1:{port}/proxy",
+            stdin="this is a desk\nwhat is this?\n",
+        )
+        assert result.returncode == 0
+        assert "This is desk (definitely, 1.00)." in result.stdout
+        assert "recording to" not in result.stderr
+    finally:
+        server.terminate()
+        server.wait(timeout=30)

@@ -12,12 +12,23 @@ def default_blueprint() -> Any:
 
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial3DView(name="Table", origin="/world"),
+            rrb.Spatial3DView(name="Table", origin=paths.WORLD),
             rrb.Vertical(
-                rrb.GraphView(name="Scene hierarchy", origin=paths.HIERARCHY),
+                rrb.Tabs(
+                    rrb.GraphView(name="Scene hierarchy", origin=paths.REDUCED_HIERARCHY),
+                    rrb.GraphView(
+                        name="Every subsumption",
+                        origin=paths.HIERARCHY,
+                        contents=[f"+ {paths.HIERARCHY}", f"- {paths.REDUCED_HIERARCHY}"],
+                    ),
+                ),
                 rrb.TimeSeriesView(name="Recognition degrees", origin=paths.RECOGNITION),
             ),
-            rrb.TextLogView(name="Dialogue", origin=paths.DIALOGUE),
+            rrb.Vertical(
+                rrb.TextLogView(name="Dialogue", origin=paths.DIALOGUE),
+                rrb.TextDocumentView(name="Classes", origin=paths.CLASSES),
+                row_shares=[3, 1],
+            ),
             column_shares=[2, 2, 1.5],
         ),
         collapse_panels=True,

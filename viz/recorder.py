@@ -9,6 +9,7 @@ the conversation goes on without it.
 
 from __future__ import annotations
 
+import os
 import queue
 import sys
 import threading
@@ -19,7 +20,7 @@ from typing import Any
 from dialogue.turn import TurnEvent
 from viz import paths
 from viz.blueprint import default_blueprint
-from viz.turn_logging import log_turn
+from viz.turn_logging import LoggingOptions, RecordingState, log_turn
 
 TURN_TIMEOUT_S = 30.0
 """How long a turn waits for its data to reach the file before the recorder gives up."""
@@ -29,12 +30,19 @@ class Recorder:
     """Observer of turns that writes them to `path` (or streams to a viewer at `connect_url`)."""
 
     def __init__(
-        self, path: Path | None, *, connect_url: str | None = None, strict: bool = False
+        self,
+        path: Path | None,
+        *,
+        connect_url: str | None = None,
+        strict: bool = False,
+        options: LoggingOptions | None = None,
     ) -> None:
         self.path = path
         self.connect_url = connect_url
         self.strict = strict
+        self.options = options or LoggingOptions()
         self.failed: str | None = None
+        self._state = RecordingState()
         self._events: queue.Queue[tuple[TurnEvent | None, threading.Event]] = queue.Queue()
         self._worker = threading.Thread(target=self._run, name="scenechat-recorder", daemon=True)
         self._worker.start()
@@ -86,7 +94,7 @@ class Recorder:
         return result[0], result[1]
 
     def _log(self, rr: Any, rec: Any, event: TurnEvent) -> None:
-        log_turn(rr, rec, event)
+        log_turn(rr, rec, event, self._state, self.options)
         rec.flush(timeout_sec=TURN_TIMEOUT_S)
 
     def _finish(self, rec: Any) -> None:
@@ -111,7 +119,17 @@ class Recorder:
 
 
 def open_recorder(
-    path: Path | None, *, connect_url: str | None = None, strict: bool = False
+    path: Path | None,
+    *,
+    connect_url: str | None = None,
+    strict: bool = False,
+    arrows_above: float = LoggingOptions.arrows_above,
 ) -> Recorder:
-    """The entry point the command line finds through the `scenechat.viz` plugin group."""
-    return Recorder(path, connect_url=connect_url, strict=strict)
+    """The entry point the command line finds through the `scenechat.viz` plugin group.
+
+    `SCENECHAT_RERUN_STRICT=1` in the environment turns rerun's strict mode on (the tests do),
+    so malformed logging raises inside the recorder and is reported, instead of only warning.
+    """
+    strict = strict or os.environ.get("SCENECHAT_RERUN_STRICT") == "1"
+    options = LoggingOptions(arrows_above=arrows_above)
+    return Recorder(path, connect_url=connect_url, strict=strict, options=options)

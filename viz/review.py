@@ -2,18 +2,29 @@
 
 from __future__ import annotations
 
+import os
+import shutil
+import subprocess
 import sys
 from pathlib import Path
 
 from viz import paths
 from viz.reading import entity_paths, entity_rows, transcript
 
+LOOPBACK = "127.0.0.1"
 
-def review(recording: Path) -> int:
-    """Print transcript, scenes taught, final hierarchy and timings; exit status as `main`."""
+
+def review(recording: Path, *, web: bool = False, port: int = 9090) -> int:
+    """Print transcript, scenes taught, final hierarchy and timings; exit status as `main`.
+
+    With `web`, serve rerun's web viewer for the file instead, bound to the loopback address
+    only (rerun's own default is every interface), until Ctrl-C.
+    """
     if not recording.is_file():
         print(f"scenechat: {recording}: no such recording; give an .rrd file", file=sys.stderr)
         return 2
+    if web:
+        return serve_web(recording, port=port)
     try:
         lines = transcript(recording)
         entities = entity_paths(recording)
@@ -29,6 +40,35 @@ def review(recording: Path) -> int:
     return 0
 
 
+def serve_web(recording: Path, *, port: int) -> int:
+    """Run `rerun --serve-web` for the file on 127.0.0.1:`port` (its gRPC proxy on port + 1)."""
+    rerun = Path(sys.executable).with_name("rerun")
+    command = [
+        str(rerun if rerun.exists() else shutil.which("rerun") or "rerun"),
+        "--serve-web",
+        str(recording),
+        "--bind",
+        LOOPBACK,
+        "--web-viewer-port",
+        str(port),
+        "--port",
+        str(port + 1),
+    ]
+    print(f"serving {recording} at http://{LOOPBACK}:{port} (Ctrl-C stops)", file=sys.stderr)
+    environment = {**os.environ, "CI": "1"}  # rerun sends no usage data when CI is set
+    try:
+        process = subprocess.Popen(command, env=environment)
+    except OSError as error:
+        print(f"scenechat: cannot start the rerun viewer ({error.strerror})", file=sys.stderr)
+        return 2
+    try:
+        return process.wait()
+    except KeyboardInterrupt:
+        process.terminate()
+        process.wait()
+        return 0
+
+
 def _print_classes(recording: Path, entities: list[str]) -> None:
     print("\nScenes taught")
     for entity in (e for e in entities if e.startswith(paths.CLASSES + "/")):
@@ -38,11 +78,16 @@ def _print_classes(recording: Path, entities: list[str]) -> None:
 
 
 def _print_hierarchy(recording: Path) -> None:
-    rows = entity_rows(recording, paths.HIERARCHY, ("GraphEdges:edges",))
-    print("\nFinal hierarchy (sub -> sup)")
+    rows = entity_rows(recording, paths.HIERARCHY, ("GraphEdges:edges", "edge_count"))
+    print("\nFinal hierarchy (sub ⊑ sup: degree)")
     edges = rows[-1].values["GraphEdges:edges"] if rows else []
-    for edge in edges or []:
-        print(f"  {edge['first']} -> {edge['second']}")
+    degrees: list[float] = []
+    if edges:
+        with_degrees = entity_rows(recording, paths.HIERARCHY, ("edge_degrees",))
+        degrees = with_degrees[-1].values["edge_degrees"] if with_degrees else []
+    for k, edge in enumerate(edges or []):
+        degree = f"{degrees[k]:.4g}" if k < len(degrees) else "?"
+        print(f"  {edge['first']} ⊑ {edge['second']}: {degree}")
     if not edges:
         print("  (none)")
 

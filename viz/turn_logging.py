@@ -1,14 +1,16 @@
-"""What one finished turn puts into the recording. Reads the event; changes nothing."""
+"""What one finished turn puts into the recording. Reads the event; changes nothing of it."""
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from dialogue.turn import TurnEvent
 from grounding import GroundedScene
-from reasoner import SceneClass
+from reasoner import SceneClass, reduced
 from viz import paths
 
 _PALETTE = (
@@ -22,8 +24,31 @@ _PALETTE = (
     (158, 157, 36),
 )
 
+MAX_GRAPH_EDGES = 5_000
+"""Beyond this many pairs the graphs are not drawn (a note says so): no viewer lays them out."""
+MAX_FIRST_DOCUMENTS = 500
+"""A session opened on a larger memory writes class documents only for classes it changes."""
 
-def log_turn(rr: Any, rec: Any, event: TurnEvent) -> None:
+
+@dataclass
+class RecordingState:
+    """What the recording already shows, so each turn logs only what changed."""
+
+    type_colours: dict[str, tuple[int, int, int]] = field(default_factory=dict)
+    class_documents: set[str] = field(default_factory=set)
+    world: GroundedScene | None = None
+    """The percepts last drawn: the viewer keeps showing them until new ones come."""
+
+
+@dataclass(frozen=True)
+class LoggingOptions:
+    arrows_above: float = 0.1
+    """Relations of at most this degree are not drawn as arrows."""
+
+
+def log_turn(
+    rr: Any, rec: Any, event: TurnEvent, state: RecordingState, options: LoggingOptions
+) -> None:
     """Everything of one turn, at its index on the `turn` timeline."""
     turn = event.turn
     rec.set_time(paths.TIMELINE, sequence=turn.number)
@@ -31,20 +56,26 @@ def log_turn(rr: Any, rec: Any, event: TurnEvent) -> None:
     level = "WARN" if turn.intent == "error" else "INFO"
     rec.log(paths.DIALOGUE, rr.TextLog(f"robot: {turn.reply}", level=level))
     rec.log(paths.TIMING, rr.Scalars(turn.ms))
-    if event.world is not None:
-        _log_world(rr, rec, event.world)
-    _log_knowledge(rr, rec, event)
+    if event.world is not None and event.world is not state.world:
+        _log_world(rr, rec, event.world, state, options)
+        state.world = event.world
+    for name, degree in event.degrees.items():
+        rec.log(f"{paths.RECOGNITION}/{rr.escape_entity_path_part(name)}", rr.Scalars(degree))
+    if event.knowledge_changed:
+        _log_hierarchy(rr, rec, event)
+        _log_classes(rr, rec, event, state)
 
 
-def _log_world(rr: Any, rec: Any, world: GroundedScene) -> None:
+def _log_world(
+    rr: Any, rec: Any, world: GroundedScene, state: RecordingState, options: LoggingOptions
+) -> None:
     objects = world.frame.objects
     centres = _display_positions(world)
-    type_colour = {name: _PALETTE[i % len(_PALETTE)] for i, name in enumerate(world.type_names)}
     labels, colours = [], []
     for item in objects:
         name, degree = item.likeliest_type()
-        labels.append(f"{item.id}: {name} {degree:.2f}".replace(" 0.", " ."))
-        colours.append(type_colour[name])
+        labels.append(f"{item.id}: {name} {_short(degree)}")
+        colours.append(_colour(state, name))
     rec.log(
         paths.OBJECTS,
         rr.Boxes3D(
@@ -55,17 +86,29 @@ def _log_world(rr: Any, rec: Any, world: GroundedScene) -> None:
         ),
     )
     index = {item.id: i for i, item in enumerate(objects)}
-    relations = world.relations()
+    shown = [r for r in world.relations() if r.degree > options.arrows_above]
     rec.log(
         paths.RELATIONS,
         rr.Arrows3D(
-            origins=[centres[index[r.reference]] for r in relations],
-            vectors=[centres[index[r.target]] - centres[index[r.reference]] for r in relations],
-            labels=[f"{r.relation} {r.degree:.2f}" for r in relations],
+            origins=[centres[index[r.reference]] for r in shown],
+            vectors=[centres[index[r.target]] - centres[index[r.reference]] for r in shown],
+            labels=[f"{r.relation} {r.degree:.2f}" for r in shown],
         ),
     )
     features = "\n".join(f"- {f}: {c:.4g}" for f, c in world.individual.items())
     rec.log(paths.SCENE, rr.TextDocument(features or "(no features)", media_type="text/markdown"))
+
+
+def _short(degree: float) -> str:
+    """`.80` and `1.00`: the label form of a degree."""
+    text = f"{degree:.2f}"
+    return text[1:] if text.startswith("0.") else text
+
+
+def _colour(state: RecordingState, type_name: str) -> tuple[int, int, int]:
+    if type_name not in state.type_colours:
+        state.type_colours[type_name] = _PALETTE[len(state.type_colours) % len(_PALETTE)]
+    return state.type_colours[type_name]
 
 
 def _display_positions(world: GroundedScene) -> Any:
@@ -79,26 +122,71 @@ def _display_positions(world: GroundedScene) -> Any:
     ).reshape(-1, 3)
 
 
-def _log_knowledge(rr: Any, rec: Any, event: TurnEvent) -> None:
+def _log_hierarchy(rr: Any, rec: Any, event: TurnEvent) -> None:
     names = list(event.scene_names)
-    if names:
-        rec.log(paths.HIERARCHY, rr.GraphNodes(node_ids=names, labels=names))
-        edges = [(sub, sup) for sub, sup in event.hierarchy]
-        rec.log(paths.HIERARCHY, rr.GraphEdges(edges, graph_type="directed"))
-    else:
-        rec.log(paths.HIERARCHY, rr.Clear(recursive=False))
-    for name, degree in event.degrees.items():
-        part = rr.escape_entity_path_part(name)
-        rec.log(f"{paths.RECOGNITION}/{part}", rr.Scalars(degree))
-    if event.turn.learned is not None and event.changed_class is not None:
-        learned = event.turn.learned
-        part = rr.escape_entity_path_part(learned)
-        rec.log(
-            f"{paths.CLASSES}/{part}",
-            rr.TextDocument(
-                class_markdown(learned, event.changed_class), media_type="text/markdown"
-            ),
-        )
+    edges = list(event.hierarchy.edges())
+    if not names or len(edges) > MAX_GRAPH_EDGES:
+        rec.log(paths.HIERARCHY, rr.Clear(recursive=True))
+        if names:
+            note = f"{len(edges)} hierarchy pairs: too many to draw; see `scenechat review`"
+            rec.log(paths.DIALOGUE, rr.TextLog(note, level="DEBUG"))
+        return
+    rec.log(
+        paths.HIERARCHY,
+        rr.GraphNodes(node_ids=names, labels=names),
+        rr.GraphEdges([(a, b) for a, b, _ in edges], graph_type="directed"),
+        _edge_values(rr, [d for _, _, d in edges]),
+    )
+    shown = reduced({(a, b): d for a, b, d in edges})
+    _log_labelled_graph(rr, rec, names, shown.items())
+
+
+def _edge_values(rr: Any, degrees: list[float]) -> Any:
+    """The edges' degrees, in edge order (rerun refuses an empty list: the count says 0)."""
+    if degrees:
+        return rr.AnyValues(edge_count=len(degrees), edge_degrees=degrees)
+    return rr.AnyValues(edge_count=0)
+
+
+def _log_labelled_graph(
+    rr: Any, rec: Any, names: list[str], edges: Iterable[tuple[tuple[str, str], float]]
+) -> None:
+    """Each edge through a small node labelled with its degree: a graph with edge labels."""
+    middles, links = [], []
+    for (sub, sup), degree in edges:
+        middle = f"{sub} ⊑ {sup}"
+        middles.append((middle, f"{degree:.2f}"))
+        links += [(sub, middle), (middle, sup)]
+    rec.log(
+        paths.REDUCED_HIERARCHY,
+        rr.GraphNodes(
+            node_ids=names + [m for m, _ in middles],
+            labels=names + [label for _, label in middles],
+            radii=[8.0] * len(names) + [2.0] * len(middles),
+        ),
+        rr.GraphEdges(links, graph_type="directed"),
+    )
+
+
+def _log_classes(rr: Any, rec: Any, event: TurnEvent, state: RecordingState) -> None:
+    """Class definitions: new or changed ones written, gone ones cleared."""
+    present = set(event.scene_names)
+    for gone in state.class_documents - present:
+        rec.log(f"{paths.CLASSES}/{rr.escape_entity_path_part(gone)}", rr.Clear(recursive=False))
+    changed = present - state.class_documents
+    if not state.class_documents and len(changed) > MAX_FIRST_DOCUMENTS:
+        changed = set()
+    if event.turn.learned is not None:
+        changed.add(event.turn.learned)
+    if event.class_of is not None:
+        for name in sorted(changed & present):
+            rec.log(
+                f"{paths.CLASSES}/{rr.escape_entity_path_part(name)}",
+                rr.TextDocument(
+                    class_markdown(name, event.class_of(name)), media_type="text/markdown"
+                ),
+            )
+    state.class_documents = present
 
 
 def class_markdown(name: str, scene_class: SceneClass) -> str:
