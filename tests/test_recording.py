@@ -199,7 +199,7 @@ def test_the_default_blueprint_shows_world_hierarchy_dialogue_and_degrees(
     views = blueprint_views(paper_recording)
     assert views["Table"] == ("3D", "/world")
     assert views["Scene hierarchy"] == ("Graph", "/hierarchy/reduced")
-    assert views["Every subsumption"] == ("Graph", "/hierarchy")
+    assert views["Every subsumption"] == ("Graph", "/hierarchy/full")
     assert views["Dialogue"] == ("TextLog", "/dialogue")
     assert views["Recognition degrees"] == ("TimeSeries", "/recognition")
 
@@ -352,3 +352,25 @@ def test_chat_connect_streams_to_a_running_viewer_server() -> None:
     finally:
         server.terminate()
         server.wait(timeout=30)
+
+
+def test_a_recorded_tour_passes_verifies_and_reviews(tmp_path: Path) -> None:
+    path = tmp_path / "tour.rrd"
+    result = scenechat(
+        "run", str(EXAMPLES / "tour.txt"), "--memory", ":memory:", "--record", str(path)
+    )
+    assert result.returncode == 0, result.stderr
+    assert "23 of 23 expectations held" in result.stderr
+    assert {"Table", "Scene hierarchy", "Dialogue", "Recognition degrees"} <= set(
+        blueprint_views(path)
+    )
+    rerun = Path(sys.executable).with_name("rerun")
+    assert (
+        subprocess.run(
+            [str(rerun), "rrd", "verify", str(path)], capture_output=True, check=False
+        ).returncode
+        == 0
+    )
+    review = scenechat("review", str(path)).stdout
+    assert "[21] you: quit" in review
+    assert "library ⊑ breakfast table: 0.6667" in review

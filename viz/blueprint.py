@@ -16,11 +16,7 @@ def default_blueprint() -> Any:
             rrb.Vertical(
                 rrb.Tabs(
                     rrb.GraphView(name="Scene hierarchy", origin=paths.REDUCED_HIERARCHY),
-                    rrb.GraphView(
-                        name="Every subsumption",
-                        origin=paths.HIERARCHY,
-                        contents=[f"+ {paths.HIERARCHY}", f"- {paths.REDUCED_HIERARCHY}"],
-                    ),
+                    rrb.GraphView(name="Every subsumption", origin=paths.FULL_HIERARCHY),
                 ),
                 rrb.TimeSeriesView(name="Recognition degrees", origin=paths.RECOGNITION),
             ),

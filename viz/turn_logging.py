@@ -137,8 +137,9 @@ def _log_hierarchy(rr: Any, rec: Any, event: TurnEvent) -> None:
         rr.GraphEdges([(a, b) for a, b, _ in edges], graph_type="directed"),
         _edge_values(rr, [d for _, _, d in edges]),
     )
-    shown = reduced({(a, b): d for a, b, d in edges})
-    _log_labelled_graph(rr, rec, names, shown.items())
+    pairs = {(a, b): d for a, b, d in edges}
+    _log_labelled_graph(rr, rec, paths.FULL_HIERARCHY, names, pairs.items())
+    _log_labelled_graph(rr, rec, paths.REDUCED_HIERARCHY, names, reduced(pairs).items())
 
 
 def _edge_values(rr: Any, degrees: list[float]) -> Any:
@@ -149,7 +150,11 @@ def _edge_values(rr: Any, degrees: list[float]) -> Any:
 
 
 def _log_labelled_graph(
-    rr: Any, rec: Any, names: list[str], edges: Iterable[tuple[tuple[str, str], float]]
+    rr: Any,
+    rec: Any,
+    entity: str,
+    names: list[str],
+    edges: Iterable[tuple[tuple[str, str], float]],
 ) -> None:
     """Each edge through a small node labelled with its degree: a graph with edge labels."""
     middles, links = [], []
@@ -158,7 +163,7 @@ def _log_labelled_graph(
         middles.append((middle, f"{degree:.2f}"))
         links += [(sub, middle), (middle, sup)]
     rec.log(
-        paths.REDUCED_HIERARCHY,
+        entity,
         rr.GraphNodes(
             node_ids=names + [m for m, _ in middles],
             labels=names + [label for _, label in middles],
