@@ -56,6 +56,7 @@ class DialogueManager:
         started = time.perf_counter()
         self.turns += 1
         try:
+            self.memory.refresh()  # another scenechat may have taught something meanwhile
             turn = self._answer(utterance)
         except ScenechatError as error:
             turn = self._turn(utterance, "error", f"Sorry: {error}.", error=str(error))

@@ -41,6 +41,7 @@ from reasoner import (
     DEFAULT_THRESHOLD,
     ClassTable,
     Hierarchy,
+    ScenechatError,
     SceneClass,
     SceneIndividual,
     check_fuzziness,
@@ -252,17 +253,18 @@ class SceneMemory:
         All or nothing: if any name is taken or any example cannot define a class, nothing is
         learned. Each scene is its own act, so undo takes them back one at a time.
         """
-        table, new_pairs, learned = self._table, {}, []
-        spelling = dict(self._spelling)
-        for name, example in scenes:
-            if name.casefold() in spelling:
-                raise SceneNameError(f"a scene called {spelling[name.casefold()]!r} exists")
-            spelling[name.casefold()] = name
-            scene_class = learn_class(example, fuzziness=self.settings.fuzziness)
-            table, row = table.with_class(name, scene_class)
-            new_pairs.update(pairs_with(table, row))
-            learned.append((name, example, scene_class, row))
+        todo = list(scenes)
         with self._transaction():
+            table, new_pairs, learned = self._table, {}, []
+            spelling = dict(self._spelling)
+            for name, example in todo:
+                if name.casefold() in spelling:
+                    raise SceneNameError(f"a scene called {spelling[name.casefold()]!r} exists")
+                spelling[name.casefold()] = name
+                scene_class = learn_class(example, fuzziness=self.settings.fuzziness)
+                table, row = table.with_class(name, scene_class)
+                new_pairs.update(pairs_with(table, row))
+                learned.append((name, example, scene_class, row))
             ids = dict(self._ids)
             for name, example, scene_class, _ in learned:
                 ids[name] = self._insert_scene(name)
@@ -286,13 +288,13 @@ class SceneMemory:
 
     def widen(self, name: str, example: SceneIndividual) -> SceneClass:
         """Teach one more example for `name`: its class becomes the one that covers them all."""
-        stored = self.resolve(name)
-        scene_class = self.widened(stored, example)
-        previous = self.scene_class(stored)
-        scene_id = self._ids[stored]
-        table, row = self._table.without_row(self._rows[stored]).with_class(stored, scene_class)
-        pairs = pairs_with(table, row)
         with self._transaction():
+            stored = self.resolve(name)
+            scene_class = self.widened(stored, example)
+            previous = self.scene_class(stored)
+            scene_id = self._ids[stored]
+            table, row = self._table.without_row(self._rows[stored]).with_class(stored, scene_class)
+            pairs = pairs_with(table, row)
             self._write_class(scene_id, scene_class, replace=True)
             example_id = self._insert_example(scene_id, example)
             self._replace_pairs(scene_id, pairs)
@@ -302,9 +304,9 @@ class SceneMemory:
 
     def forget(self, name: str) -> str:
         """Forget the scene `name` (any case); returns the stored spelling once committed."""
-        stored = self.resolve(name)
-        scene_id = self._ids[stored]
         with self._transaction():
+            stored = self.resolve(name)
+            scene_id = self._ids[stored]
             self._db.execute("UPDATE scenes SET forgotten = 1 WHERE id = ?", (scene_id,))
             self._delete_pairs(scene_id)
             self._log("forget", scene_id, {})
@@ -313,12 +315,12 @@ class SceneMemory:
 
     def rename(self, name: str, new_name: str) -> tuple[str, str]:
         """Rename a scene; returns (old, new) once committed. Degrees do not change."""
-        old = self.resolve(name)
-        taken = self._spelling.get(new_name.casefold())
-        if taken is not None and taken != old:
-            raise SceneNameError(f"a scene called {taken!r} exists already")
-        scene_id = self._ids[old]
         with self._transaction():
+            old = self.resolve(name)
+            taken = self._spelling.get(new_name.casefold())
+            if taken is not None and taken != old:
+                raise SceneNameError(f"a scene called {taken!r} exists already")
+            scene_id = self._ids[old]
             self._db.execute("UPDATE scenes SET name = ? WHERE id = ?", (new_name, scene_id))
             self._log("rename", scene_id, {"from": old, "to": new_name})
         self._relabel(old, new_name)
@@ -326,14 +328,15 @@ class SceneMemory:
 
     def undo(self) -> Undone | None:
         """Revert the last change (learn, widen, forget or rename); None when there is none."""
-        row = self._db.execute(
-            "SELECT id, kind, scene_id, payload FROM acts ORDER BY id DESC LIMIT 1"
-        ).fetchone()
-        if row is None:
-            return None
-        act_id, kind, scene_id, payload = row
-        undo = getattr(self, f"_undo_{kind}")
-        done: Undone = undo(act_id, scene_id, json.loads(payload))
+        with self._transaction():
+            row = self._db.execute(
+                "SELECT id, kind, scene_id, payload FROM acts ORDER BY id DESC LIMIT 1"
+            ).fetchone()
+            if row is None:
+                return None
+            act_id, kind, scene_id, payload = row
+            undo = getattr(self, f"_undo_{kind}")
+            done: Undone = undo(act_id, scene_id, json.loads(payload))
         return done
 
     # -- undo, one act at a time -----------------------------------------------------------
@@ -380,6 +383,19 @@ class SceneMemory:
             self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
         self._relabel(current, previous)
         return Undone("rename", previous, current)
+
+    def refresh(self) -> bool:
+        """Bring the view up to date if another process changed the file; True if it did."""
+        return self._refresh_if_stale()
+
+    def _refresh_if_stale(self) -> bool:
+        if self._db.execute("PRAGMA data_version").fetchone()[0] == self._data_version:
+            return False
+        self._ids, self._rows, self._spelling = {}, {}, {}
+        self._pairs = None
+        self._load()
+        self._changed()
+        return True
 
     # -- the in-memory view ----------------------------------------------------------------
     def _admit(
@@ -440,10 +456,36 @@ class SceneMemory:
     # -- writing -------------------------------------------------------------------------
     @contextmanager
     def _transaction(self) -> Iterator[None]:
+        """One write transaction, holding the file's write lock, on an up-to-date view.
+
+        Another process may have changed the file since we last read it: under the lock, the
+        view is brought up to date first (SQLite's data_version tells), so what is computed
+        here (names taken, hierarchy pairs) is computed against what is really stored.
+        Nested uses join the outer transaction.
+        """
+        if self._db.in_transaction:
+            yield
+            return
+        with self._translated_errors(), self._locked():
+            yield
+
+    @contextmanager
+    def _locked(self) -> Iterator[None]:
         try:
             with self._db:
                 self._db.execute("BEGIN IMMEDIATE")
+                self._refresh_if_stale()
                 yield
+        except ScenechatError:
+            raise  # refused before anything changed: the view is still the file's
+        except BaseException:
+            self._data_version = -1  # anything else: read the file again before trusting it
+            raise
+
+    @contextmanager
+    def _translated_errors(self) -> Iterator[None]:
+        try:
+            yield
         except sqlite3.OperationalError as error:
             if "locked" in str(error) or "busy" in str(error):
                 raise MemoryInUseError(
@@ -502,6 +544,7 @@ class SceneMemory:
 
     # -- reading the file ----------------------------------------------------------------
     def _load(self) -> None:
+        self._data_version = self._db.execute("PRAGMA data_version").fetchone()[0]
         scenes = self._db.execute(
             "SELECT id, name FROM scenes WHERE forgotten = 0 ORDER BY id"
         ).fetchall()
