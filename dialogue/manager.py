@@ -337,6 +337,8 @@ def _checked_name(name: str) -> str:
         raise SceneNameError("a scene needs a name: say 'this is a NAME'")
     if len(name) > MAX_NAME_CHARS:
         raise SceneNameError(f"a scene name may have at most {MAX_NAME_CHARS} characters")
+    if any("\ud800" <= ch <= "\udfff" for ch in name):
+        raise SceneNameError("that name is not valid UTF-8 text; type it again")
     if any(not ch.isprintable() for ch in name):
         raise SceneNameError("a scene name may not contain control characters")
     return name

@@ -580,6 +580,8 @@ def _connect(location: str) -> sqlite3.Connection:
                 "another --memory path"
             )
         _check_header(path)
+        if path.is_file() and path.stat().st_size > 0:
+            _inspect_read_only(path, location)
     try:
         connection = sqlite3.connect(location, timeout=BUSY_TIMEOUT_MS / 1000, isolation_level=None)
     except sqlite3.Error as error:
@@ -604,8 +606,24 @@ def _check_header(path: Path) -> None:
         )
 
 
-def _prepare(connection: sqlite3.Connection, location: str, settings: MemorySettings) -> None:
-    """Create the schema in a new memory, or check an existing one without writing to it."""
+def _inspect_read_only(path: Path, location: str) -> None:
+    """Check an existing file through a read-only connection, which can never write to it.
+
+    (Even an SQLite connection that only reads may fold a pending write-ahead log into the
+    main file when it closes; a file we refuse must stay exactly as it was.)
+    """
+    try:
+        inspector = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True)
+    except sqlite3.Error as error:
+        raise MemoryFileError(f"memory {location}: cannot be opened ({error})") from None
+    try:
+        _check_identity(inspector, location)
+    finally:
+        inspector.close()
+
+
+def _identity(connection: sqlite3.Connection, location: str) -> tuple[int, int, int]:
+    """(application id, schema version, number of tables) of an SQLite file."""
     try:
         application_id = connection.execute("PRAGMA application_id").fetchone()[0]
         version = connection.execute("PRAGMA user_version").fetchone()[0]
@@ -615,9 +633,23 @@ def _prepare(connection: sqlite3.Connection, location: str, settings: MemorySett
             f"memory {location}: is damaged or not a scenechat memory ({error}); it was left "
             "untouched"
         ) from None
+    return int(application_id), int(version), int(tables)
+
+
+def _prepare(connection: sqlite3.Connection, location: str, settings: MemorySettings) -> None:
+    """Create the schema in a new memory, or check an existing one without writing to it."""
+    application_id, _, tables = _identity(connection, location)
     if tables == 0 and application_id == 0:
         _create(connection, settings)
         return
+    _check_identity(connection, location)
+    connection.execute("PRAGMA synchronous = FULL")
+
+
+def _check_identity(connection: sqlite3.Connection, location: str) -> None:
+    application_id, version, tables = _identity(connection, location)
+    if tables == 0 and application_id == 0:
+        return  # an empty SQLite file: it becomes a new memory
     if application_id != APPLICATION_ID:
         raise MemoryFileError(
             f"memory {location}: is an SQLite file of another program; it was left untouched; "
@@ -628,7 +660,6 @@ def _prepare(connection: sqlite3.Connection, location: str, settings: MemorySett
             f"memory {location}: was written by a newer scenechat (schema {version}, this one "
             f"reads up to {SCHEMA_VERSION}); upgrade scenechat to open it"
         )
-    connection.execute("PRAGMA synchronous = FULL")
 
 
 def _create(connection: sqlite3.Connection, settings: MemorySettings) -> None:
