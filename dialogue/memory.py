@@ -52,6 +52,13 @@ from reasoner import (
 )
 
 SCHEMA_VERSION = 1
+MIGRATIONS: dict[int, tuple[str, ...]] = {}
+"""SQL that takes a memory from schema version k to k + 1, for every k below SCHEMA_VERSION.
+
+Version 1 is the first released schema, so there is nothing to migrate yet. When the schema
+changes, SCHEMA_VERSION goes up and the statements that upgrade the previous version go here;
+`open` then upgrades an older memory in one transaction, after copying it aside.
+"""
 APPLICATION_ID = 0x53434854  # "SCHT": marks the SQLite file as scenechat's
 IN_MEMORY = ":memory:"
 BUSY_TIMEOUT_MS = 5_000
@@ -644,6 +651,23 @@ def _prepare(connection: sqlite3.Connection, location: str, settings: MemorySett
         return
     _check_identity(connection, location)
     connection.execute("PRAGMA synchronous = FULL")
+    _migrate(connection, location)
+
+
+def _migrate(connection: sqlite3.Connection, location: str) -> None:
+    """Upgrade an older memory to SCHEMA_VERSION, keeping a copy of it as it was."""
+    _, version, _ = _identity(connection, location)
+    if version >= SCHEMA_VERSION:
+        return
+    backup = Path(f"{location}.schema{version}.bak")
+    with sqlite3.connect(backup) as copy:
+        connection.backup(copy)
+    with connection:
+        connection.execute("BEGIN IMMEDIATE")
+        for step in range(version, SCHEMA_VERSION):
+            for statement in MIGRATIONS[step]:
+                connection.execute(statement)
+        connection.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
 
 
 def _check_identity(connection: sqlite3.Connection, location: str) -> None:
@@ -659,6 +683,12 @@ def _check_identity(connection: sqlite3.Connection, location: str) -> None:
         raise MemoryFileError(
             f"memory {location}: was written by a newer scenechat (schema {version}, this one "
             f"reads up to {SCHEMA_VERSION}); upgrade scenechat to open it"
+        )
+    missing = [v for v in range(version, SCHEMA_VERSION) if v not in MIGRATIONS]
+    if missing:
+        raise MemoryFileError(
+            f"memory {location}: schema {version} is older than this scenechat can upgrade "
+            f"(no migration from schema {missing[0]}); it was left untouched"
         )
 
 

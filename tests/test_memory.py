@@ -209,3 +209,38 @@ def test_session_settings_apply_to_new_classes_and_recognition_only(tmp_path: Pa
     reopened = SceneMemory.open(path)
     assert (reopened.settings.fuzziness, reopened.settings.threshold) == (0.5, 0.97)
     assert reopened.overridden() == []
+
+
+def test_an_older_memory_is_migrated_after_a_copy_is_kept(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The migration path, exercised with a schema 2 that adds a column (test-only)."""
+    import dialogue.memory as store  # noqa: PLC0415
+
+    path = tmp_path / "m.sqlite"
+    taught(path).close()
+    before = path.read_bytes()
+    monkeypatch.setattr(store, "SCHEMA_VERSION", 2)
+    monkeypatch.setitem(store.MIGRATIONS, 1, ("ALTER TABLE scenes ADD COLUMN note TEXT",))
+    memory = SceneMemory.open(path)
+    assert memory.names() == ("Scene1", "Scene2", "Scene3")
+    memory.close()
+    with sqlite3.connect(path) as check:
+        assert check.execute("PRAGMA user_version").fetchone()[0] == 2
+        assert "note" in [row[1] for row in check.execute("PRAGMA table_info(scenes)")]
+    backup = tmp_path / "m.sqlite.schema1.bak"
+    with sqlite3.connect(backup) as old:
+        assert old.execute("PRAGMA user_version").fetchone()[0] == 1
+        assert old.execute("SELECT count(*) FROM scenes").fetchone()[0] == 3
+    assert len(before) > 0
+
+
+def test_a_memory_older_than_any_migration_is_refused_untouched(tmp_path: Path) -> None:
+    path = tmp_path / "m.sqlite"
+    taught(path).close()
+    with sqlite3.connect(path) as old:
+        old.execute("PRAGMA user_version = 0")
+    before = digest(path)
+    with pytest.raises(MemoryFileError, match="no migration from schema 0"):
+        SceneMemory.open(path)
+    assert digest(path) == before
