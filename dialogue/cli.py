@@ -13,8 +13,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TextIO
 
 from dialogue import hooks, paths
 from dialogue.chat import chat
@@ -24,7 +25,7 @@ from dialogue.manager import DialogueManager
 from dialogue.memory import IN_MEMORY, SceneMemory
 from dialogue.script import ScriptResult, play
 from dialogue.turn import Turn
-from grounding import DEFAULT_DEMO_SCENE, Frame, demo_frame, load_frame, parse_frame_text
+from grounding import DEFAULT_DEMO_SCENE, Frame, FrameStream, demo_frame, load_frame
 from reasoner import ScenechatError
 
 USAGE_ERROR = 2
@@ -53,15 +54,18 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 # -- commands ------------------------------------------------------------------------------
 def _chat(options: argparse.Namespace) -> int:
-    frame, percepts = _percepts(options.percepts)
-    with _Session(options, frame) as session:
-        return chat(session.manager, percepts=percepts, as_json=options.json)
+    percepts = _Percepts(options.percepts)
+    speech = _terminal() if options.percepts == "-" else None
+    with percepts, _Session(options, percepts) as session:
+        return chat(
+            session.manager, percepts=percepts.description, as_json=options.json, stdin=speech
+        )
 
 
 def _run(options: argparse.Namespace) -> int:
-    frame, _ = _percepts(options.percepts)
+    percepts = _Percepts(options.percepts)
     failed = 0
-    with _Session(options, frame) as session:
+    with percepts, _Session(options, percepts) as session:
         for script in options.scripts:
             result = play(
                 session.manager,
@@ -99,7 +103,7 @@ def _export(options: argparse.Namespace) -> int:
 class _Session:
     """The memory, the manager and the recorder of one command, closed in the right order."""
 
-    def __init__(self, options: argparse.Namespace, frame: Frame) -> None:
+    def __init__(self, options: argparse.Namespace, percepts: _Percepts) -> None:
         memory_path = options.memory or str(paths.default_memory())
         if options.memory is None:
             paths.default_memory().parent.mkdir(parents=True, exist_ok=True)
@@ -108,7 +112,7 @@ class _Session:
         )
         for note in self.memory.overridden():
             print(f"scenechat: {note}", file=sys.stderr)
-        self.manager = DialogueManager(self.memory, frame=frame)
+        self.manager = DialogueManager(self.memory, frame=percepts.frame, feed=percepts.feed)
         self.recorder = _recorder(options)
         if self.recorder is not None:
             self.manager.observe(self.recorder)
@@ -134,15 +138,62 @@ def _recorder(options: argparse.Namespace) -> hooks.Recording | None:
     return factory(path, connect_url=connect, arrows_above=options.arrows_above)
 
 
-def _percepts(option: str | None) -> tuple[Frame, str]:
-    """The starting percepts and how to name them to the person."""
-    if option is None:
-        return demo_frame(
-            DEFAULT_DEMO_SCENE
-        ), f"the demo table (the paper's scene {DEFAULT_DEMO_SCENE})"
-    if option == "-":
-        return parse_frame_text(sys.stdin.read(), source="<stdin>"), "the frame from standard input"
-    return load_frame(Path(option)), f"the frame in {option}"
+STREAM_SUFFIXES = (".jsonl", ".ndjson")
+FIRST_FRAME_WAIT_S = 2.0
+
+
+class _Percepts:
+    """Where the percepts come from: the demo table, a frame file, or a stream of frames.
+
+    `--percepts FILE.json` is one frame; `FILE.jsonl` (or `.ndjson`) is a JSON Lines stream,
+    followed as it grows; `-` is a stream on standard input.
+    """
+
+    def __init__(self, option: str | None) -> None:
+        self.stream: FrameStream | None = None
+        if option is None:
+            self.frame = demo_frame(DEFAULT_DEMO_SCENE)
+            self.description = f"the demo table (the paper's scene {DEFAULT_DEMO_SCENE})"
+            return
+        if option == "-" or option.endswith(STREAM_SUFFIXES):
+            self.stream = (
+                FrameStream(sys.stdin, name="<stdin>", follow=False, report=_report_percepts)
+                if option == "-"
+                else FrameStream.from_path(Path(option), report=_report_percepts)
+            )
+            self.stream.wait_for_first(FIRST_FRAME_WAIT_S)
+            self.frame = self.stream.latest() or Frame(objects=(), relations=None, source=option)
+            where = "on standard input" if option == "-" else option
+            self.description = f"the stream {where}"
+            return
+        self.frame = load_frame(Path(option))
+        self.description = f"the frame in {option}"
+
+    @property
+    def feed(self) -> Callable[[], Frame | None] | None:
+        return self.stream.latest if self.stream is not None else None
+
+    def __enter__(self) -> _Percepts:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        if self.stream is not None:
+            self.stream.close()
+
+
+def _report_percepts(message: str) -> None:
+    print(f"scenechat: {message}", file=sys.stderr, flush=True)
+
+
+def _terminal() -> TextIO:
+    """What the person types, when standard input carries the percepts."""
+    try:
+        return open("/dev/tty", encoding="utf-8", errors="surrogateescape")
+    except OSError:
+        raise DialogueError(
+            "with --percepts -, standard input carries the frames and what you say is read "
+            "from the terminal, but there is none; use a .jsonl file for the frames instead"
+        ) from None
 
 
 def _print_turn(turn: Turn, *, as_json: bool) -> None:

@@ -34,9 +34,17 @@ Observer = Callable[[TurnEvent], None]
 class DialogueManager:
     """Turns utterances into turns; holds the current percepts and the memory."""
 
-    def __init__(self, memory: SceneMemory, *, frame: Frame | None = None) -> None:
+    def __init__(
+        self,
+        memory: SceneMemory,
+        *,
+        frame: Frame | None = None,
+        feed: Callable[[], Frame | None] | None = None,
+    ) -> None:
+        """`feed`, when given, is asked before every turn for newer percepts (a stream)."""
         self.memory = memory
         self.world: GroundedScene = ground(frame if frame is not None else demo_frame())
+        self._feed = feed
         self.turns = 0
         self.finished = False
         self._observers: list[Observer] = []
@@ -55,6 +63,8 @@ class DialogueManager:
         """Answer one utterance; user errors become an `error` turn, never an exception."""
         started = time.perf_counter()
         self.turns += 1
+        if self._feed is not None and (newer := self._feed()) is not None:
+            self.set_frame(newer)
         try:
             self.memory.refresh()  # another scenechat may have taught something meanwhile
             turn = self._answer(utterance)

@@ -17,6 +17,7 @@ from grounding.frame import (
 )
 from grounding.scene import GroundedScene, RelationDegree, ground
 from grounding.spatial import directional_degrees
+from grounding.stream import FrameStream
 from grounding.vocabulary import CONVERSES, GEOMETRIC_RELATIONS, RELATION_LABELS
 
 __all__ = [
@@ -28,6 +29,7 @@ __all__ = [
     "RELATION_LABELS",
     "Frame",
     "FrameError",
+    "FrameStream",
     "GivenRelation",
     "GroundedScene",
     "GroundingError",

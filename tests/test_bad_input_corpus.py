@@ -187,6 +187,51 @@ FRAMES = [
     ),
 ]
 
+GOOD_LINE = objects(GOOD, {**GOOD, "id": "D", "position": [0.3, 0.4, 0.02]})
+
+STREAMS = [
+    Case(
+        "a line of bad JSON", "stream", GOOD_LINE + "\n{oops\n", "line 2: not valid JSON", status=0
+    ),
+    Case(
+        "a NaN line",
+        "stream",
+        GOOD_LINE + '\n{"objects": [{"id": "B", "types": {"Book": NaN}}]}\n',
+        "line 2: NaN is not a number",
+        status=0,
+    ),
+    Case(
+        "a degree out of range",
+        "stream",
+        GOOD_LINE + "\n" + objects({**GOOD, "types": {"Book": 3}}) + "\n",
+        "line 2: objects[0].types.Book: expected a degree in [0, 1], got 3",
+        status=0,
+    ),
+    Case(
+        "duplicate ids in a line",
+        "stream",
+        GOOD_LINE + "\n" + objects(GOOD, GOOD) + "\n",
+        "line 2: objects[1].id",
+        status=0,
+    ),
+    Case(
+        "a line that is a list",
+        "stream",
+        GOOD_LINE + "\n[1, 2]\n",
+        "line 2: expected a JSON object",
+        status=0,
+    ),
+    Case(
+        "a line not in UTF-8",
+        "stream",
+        GOOD_LINE.encode() + b'\n{"objects": [{"id": "\xff"}]}\n',
+        "line 2: not UTF-8 text",
+        status=0,
+    ),
+    Case("a stream that is a directory", "stream", str, "is a directory"),
+    Case("a missing stream", "stream", lambda folder: str(folder / "none.jsonl"), "no such file"),
+]
+
 SCRIPTS = [
     Case("missing script", "script", lambda folder: str(folder / "nope.txt"), "no such file"),
     Case("script is a directory", "script", str, "is a directory"),
@@ -330,6 +375,29 @@ def test_bad_frames(case: Case, memory: Path, tmp_path: Path) -> None:
     assert digest(memory) == before
 
 
+@pytest.mark.parametrize("case", STREAMS, ids=[c.name for c in STREAMS])
+def test_bad_stream_lines_are_reported_and_skipped(
+    case: Case, memory: Path, tmp_path: Path
+) -> None:
+    before = digest(memory)
+    stream = written(case, tmp_path, ".jsonl")
+    result = scenechat(
+        "--percepts",
+        stream,
+        "--memory",
+        str(memory),
+        "--no-record",
+        "--json",
+        stdin="what is this?\n",
+    )
+    check(result.returncode, result.stderr, case)
+    if case.status == 0:
+        assert "percepts stay as they were" in result.stderr or "skipped" in result.stderr
+        (turn,) = (json.loads(line) for line in result.stdout.splitlines())
+        assert turn["scene"] == {"hasBookLeft": 1.0, "hasBookRight": 1.0}  # the good line's
+    assert digest(memory) == before
+
+
 @pytest.mark.parametrize("case", SCRIPTS, ids=[c.name for c in SCRIPTS])
 def test_bad_scripts(case: Case, memory: Path, tmp_path: Path) -> None:
     before = digest(memory)
@@ -392,7 +460,5 @@ def test_foreign_and_future_memories_are_refused_and_left_untouched(
 
 
 def test_the_corpus_has_at_least_fifty_cases() -> None:
-    assert (
-        len(FRAMES) + len(SCRIPTS) + len(UTTERANCES) + len(CLI) + len(MEMORIES) + len(MEMORY_FILES)
-        >= 50
-    )
+    kinds = (FRAMES, STREAMS, SCRIPTS, UTTERANCES, CLI, MEMORIES, MEMORY_FILES)
+    assert sum(len(kind) for kind in kinds) >= 50
