@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -49,6 +50,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # the reader (e.g. `| head`) has gone: not an error of ours
         sys.stderr.close()
         return 0
+    except Exception as error:  # one line for a person; details with SCENECHAT_DEBUG=1
+        if os.environ.get("SCENECHAT_DEBUG") == "1":
+            raise
+        print(
+            f"scenechat: internal error ({type(error).__name__}: {error}); what was learned is "
+            "safe. Run again with SCENECHAT_DEBUG=1 for the details, and please report it.",
+            file=sys.stderr,
+        )
+        return 70
     return status
 
 

@@ -8,8 +8,10 @@ recording cannot break a conversation.
 
 from __future__ import annotations
 
+import os
 import sys
 import time
+import traceback
 from collections.abc import Callable
 from dataclasses import replace
 
@@ -70,6 +72,11 @@ class DialogueManager:
             turn = self._answer(utterance)
         except ScenechatError as error:
             turn = self._turn(utterance, "error", f"Sorry: {error}.", error=str(error))
+        except Exception as error:  # noqa: BLE001 - a bug of ours must not end the conversation
+            message = f"an internal error stopped me ({type(error).__name__}: {error})"
+            if os.environ.get("SCENECHAT_DEBUG") == "1":
+                traceback.print_exc()
+            turn = self._turn(utterance, "error", f"Sorry: {message}.", error=message)
         turn = replace(turn, ms=(time.perf_counter() - started) * 1000.0)
         self._notify(turn)
         return turn

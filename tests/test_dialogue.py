@@ -198,3 +198,16 @@ def test_quitting_ends_the_conversation(manager: DialogueManager) -> None:
     assert not manager.finished
     manager.handle("bye")
     assert manager.finished
+
+
+def test_an_internal_error_becomes_an_error_turn_and_the_chat_goes_on(
+    manager: DialogueManager, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def broken(*_: object) -> None:
+        raise ZeroDivisionError("division by zero")
+
+    monkeypatch.setattr(manager, "_on_list", broken)
+    turn = manager.handle("what do you know?")
+    assert turn.intent == "error"
+    assert "an internal error stopped me (ZeroDivisionError: division by zero)" in turn.reply
+    assert manager.handle("help").intent == "help"
