@@ -9,17 +9,26 @@ recording cannot break a conversation.
 from __future__ import annotations
 
 import os
+import re
 import sys
 import time
 import traceback
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 from dialogue import replies
 from dialogue.errors import SceneNameError, UnknownSceneError
+from dialogue.explanations import explanation, what_is_missing
 from dialogue.memory import SceneMemory
+from dialogue.names import match_name
 from dialogue.turn import Match, Subsumption, Turn, TurnEvent
-from dialogue.understanding import MAX_NAME_CHARS, MAX_UTTERANCE_CHARS, Request, understand
+from dialogue.understanding import (
+    MAX_NAME_CHARS,
+    MAX_UTTERANCE_CHARS,
+    Request,
+    clean_name,
+    understand,
+)
 from grounding import Frame, GroundedScene, demo_frame, ground
 from reasoner import (
     GeneralisationError,
@@ -50,7 +59,8 @@ class DialogueManager:
         self.turns = 0
         self.finished = False
         self._observers: list[Observer] = []
-        self._pending: tuple[str, SceneIndividual] | None = None  # a widening awaiting yes/no
+        self._pending: Pending | None = None  # a question the robot asked, awaiting an answer
+        self._explained: str | None = None  # the scene "why?" refers to
         self._notified_version = -1  # observers are first told everything
 
     # -- front-end API -------------------------------------------------------------------
@@ -101,8 +111,14 @@ class DialogueManager:
         pending, self._pending = self._pending, None
         if pending is not None and request.intent in ("yes", "no"):
             return self._settle(utterance, pending, accept=request.intent == "yes")
+        if pending is not None and pending.kind == "name" and request.intent == "unknown":
+            return self._teach_as(utterance, clean_name(_strip_article(utterance)))
         handler = getattr(self, f"_on_{request.intent}")
         turn: Turn = handler(utterance, request)
+        if request.corrected is not None:
+            turn = replace(
+                turn, reply=f"(I took that as \u201c{request.corrected}\u201d.) {turn.reply}"
+            )
         return turn
 
     def _on_help(self, utterance: str, _: Request) -> Turn:
@@ -131,7 +147,10 @@ class DialogueManager:
         )
 
     def _on_teach(self, utterance: str, request: Request) -> Turn:
-        name = _checked_name(request.name or "")
+        return self._teach_as(utterance, request.name or "")
+
+    def _teach_as(self, utterance: str, said_name: str) -> Turn:
+        name = _checked_name(said_name)
         individual = self.world.individual
         if not individual:
             return self._turn(
@@ -170,7 +189,7 @@ class DialogueManager:
                 "to cover both. Give this one another name."
             )
             return self._turn(utterance, "teach", reply, scene=individual)
-        self._pending = (name, individual)
+        self._pending = Pending("widen", name, individual)
         reply = (
             f"This does not look like the {name!r} I know ({replies.degree_word(degree)}, "
             f"{replies.degree_text(degree)}). Shall I widen {name!r} to cover both? It would "
@@ -179,10 +198,17 @@ class DialogueManager:
         )
         return self._turn(utterance, "clarify", reply, scene=individual)
 
-    def _settle(
-        self, utterance: str, pending: tuple[str, SceneIndividual], *, accept: bool
-    ) -> Turn:
-        name, example = pending
+    def _settle(self, utterance: str, pending: Pending, *, accept: bool) -> Turn:
+        name, example = pending.name, pending.example
+        if pending.kind == "forget":
+            return (
+                self._on_forget(utterance, Request("forget", name=name))
+                if accept
+                else (self._turn(utterance, "forget", f"All right, I keep {name!r}."))
+            )
+        if pending.kind == "name":
+            reply = "All right." if not accept else "Tell me its name: say 'this is a ...'."
+            return self._turn(utterance, "clarify", reply)
         if not accept:
             return self._turn(utterance, "teach", f"All right, {name!r} stays as it was.")
         self.memory.widen(name, example)  # returns only once committed
@@ -203,21 +229,25 @@ class DialogueManager:
 
     def _recognition_reply(self, matches: list[Match]) -> str:
         if not len(self.memory):
-            return "I don't know any scenes yet. What is this? Say 'this is a ...' to teach me."
+            self._pending = Pending("name", "", self.world.individual)
+            return "I don't know any scenes yet. What is this? Tell me its name."
         if not self.world.individual:
             return "I see no typed objects in any relation here, so I cannot recognise a scene."
         threshold = self.memory.settings.threshold
         sure = [replies.graded(m.name, m.degree) for m in matches if m.degree >= threshold]
         like = [replies.graded(m.name, m.degree) for m in matches if m.degree < threshold]
         if sure:
+            self._explained = matches[0].name
             reply = f"This is {replies.joined(sure)}."
             return reply + (f" It is also like {replies.joined(like)}." if like else "")
+        self._pending = Pending("name", "", self.world.individual)
         if like:
+            self._explained = matches[0].name
             return (
                 f"I don't recognise this scene. It is most like {replies.joined(like[:3])}. "
-                "What is it? Say 'this is a ...' to teach me."
+                "What is it? Tell me its name."
             )
-        return "I don't know this scene. What is it? Say 'this is a ...' to teach me."
+        return "I don't know this scene. What is it? Tell me its name."
 
     def _on_list(self, utterance: str, _: Request) -> Turn:
         names = self.memory.names()
@@ -268,20 +298,118 @@ class DialogueManager:
         try:
             stored = self.memory.forget(name)
         except UnknownSceneError:
+            found = match_name(name, self.memory.names())
+            guess = found.name or (found.candidates[0] if found.candidates else None)
+            if guess is not None:  # forgetting is not done on a guess: ask
+                self._pending = Pending("forget", guess, self.world.individual)
+                reply = f"I don't know a scene called {name!r}. Did you mean {guess!r}? (yes/no)"
+                return self._turn(utterance, "clarify", reply)
             return self._turn(utterance, "forget", self._unknown_name_reply(name))
         return self._turn(utterance, "forget", f"I forgot {stored!r}.")
 
+    # -- similarity and explanations -----------------------------------------------------
+    def _on_similarity(self, utterance: str, request: Request) -> Turn:
+        named = self._named(utterance, "similarity", request.name or "")
+        if isinstance(named, Turn):
+            return named
+        if request.argument:
+            other = self._named(utterance, "similarity", request.argument)
+            return other if isinstance(other, Turn) else self._relation(utterance, named, other)
+        degree = self._degrees().get(named, 0.0)
+        self._explained = named
+        if degree >= self.memory.settings.threshold:
+            reply = f"Yes: this is {replies.graded(named, degree)}."
+        elif degree > 0.0:
+            reply = (
+                f"Not quite: this is {replies.degree_word(degree)} like {named!r} "
+                f"({replies.degree_text(degree)}). Ask 'why?' to hear what differs."
+            )
+        else:
+            reply = f"No: this is not like {named!r} at all (0.00). Ask 'why?' to hear why."
+        return self._turn(
+            utterance,
+            "similarity",
+            reply,
+            scene=self.world.individual,
+            matches=tuple(self._matches()),
+        )
+
+    def _relation(self, utterance: str, first: str, second: str) -> Turn:
+        hierarchy = self.memory.hierarchy
+        down, up = hierarchy.degree(first, second), hierarchy.degree(second, first)
+        if first == second:
+            reply = f"{first!r} and {second!r} are the same scene."
+        elif down == 0.0 and up == 0.0:
+            reply = f"Neither is a kind of the other: {first!r} and {second!r} share too little."
+        else:
+            reply = (
+                f"Every {first} is a {second} to {replies.degree_text(down)} "
+                f"({replies.degree_word(down)}), and every {second} a {first} to "
+                f"{replies.degree_text(up)} ({replies.degree_word(up)})."
+            )
+        return self._turn(
+            utterance,
+            "similarity",
+            reply,
+            hierarchy=(Subsumption(first, second, down), Subsumption(second, first, up)),
+        )
+
+    def _on_explain(self, utterance: str, request: Request) -> Turn:
+        if request.name:
+            named = self._named(utterance, "explain", request.name)
+            if isinstance(named, Turn):
+                return named
+        elif self._explained is not None and self._explained in self.memory.names():
+            named = self._explained
+        elif matches := self._matches():
+            named = matches[0].name
+        else:
+            return self._turn(
+                utterance,
+                "explain",
+                "There is nothing to explain yet: this scene matches nothing I know.",
+            )
+        degree = self._degrees().get(named, 0.0)
+        reply = explanation(named, self.memory.scene_class(named), self.world.individual, degree)
+        return self._turn(utterance, "explain", reply, scene=self.world.individual)
+
+    def _on_missing(self, utterance: str, request: Request) -> Turn:
+        named = self._named(utterance, "explain", request.name or "")
+        if isinstance(named, Turn):
+            return named
+        degree = self._degrees().get(named, 0.0)
+        reply = what_is_missing(
+            named,
+            self.memory.scene_class(named),
+            self.world.individual,
+            degree,
+            threshold=self.memory.settings.threshold,
+        )
+        return self._turn(utterance, "explain", reply, scene=self.world.individual)
+
+    def _named(self, utterance: str, intent: str, said: str) -> str | Turn:
+        """The known scene a person means, or the turn that asks or says it is unknown."""
+        found = match_name(said, self.memory.names())
+        if found.name is not None:
+            return found.name
+        if found.candidates:
+            options = replies.alternatives([repr(c) for c in found.candidates])
+            reply = f"I don't know a scene called {said!r}. Do you mean {options}?"
+            return self._turn(utterance, "clarify", reply)
+        return self._turn(utterance, intent, self._unknown_name_reply(said))
+
     # -- helpers -------------------------------------------------------------------------
     def _unknown_name_reply(self, name: str) -> str:
-        from rapidfuzz import fuzz, process  # noqa: PLC0415 - only needed on this path
-
         known = self.memory.names()
         if not known:
             return f"I don't know a scene called {name!r}; I know no scenes yet."
-        best = process.extractOne(name, known, scorer=fuzz.WRatio, processor=str.casefold)
-        if best is not None and best[1] >= 80:
-            return f"I don't know a scene called {name!r}. Did you mean {best[0]!r}?"
-        return f"I don't know a scene called {name!r}. I know {replies.joined(list(known))}."
+        found = match_name(name, known)
+        close = [found.name] if found.name else list(found.candidates)
+        if close:
+            options = replies.alternatives([repr(c) for c in close])
+            return f"I don't know a scene called {name!r}. Did you mean {options}?"
+        listed = replies.joined(list(known[:10])) + (" and more" if len(known) > 10 else "")
+        return f"I don't know a scene called {name!r}. I know {listed}."
 
     def _existing(self, name: str) -> str | None:
         try:
@@ -347,6 +475,21 @@ class DialogueManager:
             except Exception as error:  # noqa: BLE001 - an observer must never end a conversation
                 self._observers.remove(observer)
                 print(f"scenechat: an observer failed and was turned off: {error}", file=sys.stderr)
+
+
+@dataclass(frozen=True, slots=True)
+class Pending:
+    """A question the robot asked: widen `name` with `example`, forget `name`, or name it."""
+
+    kind: str
+    name: str
+    example: SceneIndividual
+
+
+def _strip_article(text: str) -> str:
+    return re.sub(
+        r"^(?:it'?s|it is|that'?s|this is)?\s*(?:a|an|the)\s+", "", text.strip(), flags=re.I
+    )
 
 
 def _checked_name(name: str) -> str:

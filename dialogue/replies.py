@@ -42,6 +42,13 @@ def joined(items: Sequence[str]) -> str:
     return ", ".join(items[:-1]) + " and " + items[-1]
 
 
+def alternatives(items: Sequence[str]) -> str:
+    """`a`, `a or b`, `a, b or c`."""
+    if len(items) <= 1:
+        return "".join(items)
+    return ", ".join(items[:-1]) + " or " + items[-1]
+
+
 def features_text(counts: Sequence[tuple[str, float]]) -> str:
     """`hasBookRight 1.20, hasCupRight 0.50`."""
     return ", ".join(f"{name} {degree_text(value)}" for name, value in counts)
@@ -61,10 +68,13 @@ def dropped_text(before: Mapping[str, Shoulder], after: Mapping[str, Shoulder]) 
 HELP = """I understand:
   this is a NAME / call this a NAME      learn the scene in front of me as NAME
   what does this look like? / what is this?   recognise it against what I know
+  is this a NAME? / how similar is this to a NAME?   how much this scene is NAME
+  why? / why not a NAME?                 explain a degree, feature by feature
+  what would make this a NAME?           what this scene lacks to be NAME
+  how alike are NAME and NAME?           how two learned scenes relate
   what do you know?                      list the scenes I learned and how they relate
-  forget NAME                            forget a scene
-  rename NAME to NEW                     rename a scene
+  forget NAME / rename NAME to NEW       forget or rename a scene
   undo                                   take back the last change (teach, forget, rename)
   show scene 1 / 2 / 3                   switch the demo table to one of the paper's scenes
-  help                                   this text
-  quit                                   end the conversation"""
+  help / quit                            this text / end the conversation
+I ask when I am not sure what you mean; answer yes or no, or with a name."""

@@ -19,11 +19,16 @@ _NAME = r"(?P<name>.+)"
 
 @dataclass(frozen=True, slots=True)
 class Request:
-    """What an utterance asks for: an intent and, for some, a scene name or an argument."""
+    """What an utterance asks for: an intent and, for some, a scene name or an argument.
+
+    `corrected` is the utterance as the robot read it after fixing typos in its key words
+    ("whta is this" -> "what is this"), so the reply can say how it was taken.
+    """
 
     intent: str
     name: str | None = None
     argument: str | None = None
+    corrected: str | None = None
 
 
 _PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
@@ -53,6 +58,33 @@ _PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
             "rename",
             rf"rename\s+{_ARTICLE}(?P<name>.+?)\s+(?:to|as|into)\s+{_ARTICLE}(?P<argument>.+)",
         ),
+        (
+            "similarity",
+            rf"how (?:alike|similar|related|close) are\s+{_ARTICLE}(?P<name>.+?)\s+and\s+"
+            rf"{_ARTICLE}(?P<argument>.+)",
+        ),
+        (
+            "similarity",
+            rf"how (?:is|are)\s+{_ARTICLE}(?P<name>.+?)\s+related to\s+{_ARTICLE}(?P<argument>.+)",
+        ),
+        (
+            "similarity",
+            rf"(?:is (?:this|it)|does (?:this|it) look like|how (?:similar|close|alike) is "
+            rf"(?:this|it) to|how much is (?:this|it) like|is (?:this|it) like)"
+            rf"\s+{_ARTICLE}{_NAME}",
+        ),
+        (
+            "missing",
+            rf"(?:what would make (?:this|it)|what (?:is|'s) missing for (?:this|it) to be|what "
+            rf"does (?:this|it) need to be|how (?:can|could|would) (?:this|it) become)\s+"
+            rf"{_ARTICLE}{_NAME}",
+        ),
+        (
+            "explain",
+            rf"why(?: not| isn't (?:this|it)| is (?:this|it) not| is (?:this|it))?"
+            rf"\s+{_ARTICLE}{_NAME}",
+        ),
+        ("explain", r"(?:why|how come|explain(?: that)?|why so|why is that)"),
         ("forget", rf"forget(?: about)?\s+{_ARTICLE}{_NAME}"),
         (
             "teach",
@@ -75,9 +107,69 @@ def clean_name(raw: str) -> str:
     return re.sub(r"\s+", " ", raw).strip().strip("\"'`\u201c\u201d\u2018\u2019").strip()
 
 
+_KEY_WORDS_TEXT = """
+    what does this look like is it scene recognise recognize know learned learnt list which
+    scenes show hierarchy help quit exit bye goodbye forget about rename into call name learn
+    remember undo that take back yes yeah why not how similar alike related close are and would
+    make missing need become explain the use switch load demo table one two three think can say
+    commands much
+"""
+KEYWORDS = frozenset(_KEY_WORDS_TEXT.split())
+TYPO_SCORE = 0.75
+"""A word this close to a key word (1 - edits / length, a swap of two letters one edit) is it."""
+
+
 def understand(text: str) -> Request:
-    """The request an utterance makes; `unknown` when no pattern fits it."""
-    utterance = normalise(text)
+    """The request an utterance makes; `unknown` when no pattern fits it, even with typos fixed."""
+    request = _matched(normalise(text))
+    if request.intent != "unknown":
+        return request
+    corrected = _with_key_words_fixed(normalise(text))
+    if corrected == normalise(text):
+        return request
+    fixed = _matched(corrected)
+    if fixed.intent == "unknown":
+        return request
+    original = normalise(text)
+    return Request(
+        fixed.intent,
+        _as_said(fixed.name, corrected, original),
+        _as_said(fixed.argument, corrected, original) if fixed.intent != "edit" else fixed.argument,
+        corrected=corrected,
+    )
+
+
+def _with_key_words_fixed(utterance: str) -> str:
+    """Each word that is a typo of a key word replaced by it (word for word, so names align)."""
+    from rapidfuzz import process  # noqa: PLC0415 - only for utterances not understood
+    from rapidfuzz.distance import OSA  # noqa: PLC0415
+
+    fixed = []
+    for word in utterance.split(" "):
+        bare = word.strip("?!.,'").casefold()
+        best = None
+        if len(bare) >= 3 and bare not in KEYWORDS:
+            best = process.extractOne(bare, KEYWORDS, scorer=OSA.normalized_similarity)
+        if best is not None and best[1] >= TYPO_SCORE:
+            fixed.append(word.casefold().replace(bare, best[0]))
+        else:
+            fixed.append(word)
+    return " ".join(fixed)
+
+
+def _as_said(part: str | None, corrected: str, original: str) -> str | None:
+    """A name found in the corrected utterance, in the words the person actually typed."""
+    if part is None:
+        return None
+    start = corrected.casefold().find(part.casefold())
+    if start < 0:
+        return part
+    first = corrected[:start].count(" ")
+    words = original.split(" ")[first : first + part.count(" ") + 1]
+    return clean_name(" ".join(words))
+
+
+def _matched(utterance: str) -> Request:
     for intent, pattern in _PATTERNS:
         match = pattern.fullmatch(utterance)
         if match is None:
@@ -85,7 +177,7 @@ def understand(text: str) -> Request:
         groups = match.groupdict()
         name = clean_name(groups["name"]) if groups.get("name") else None
         argument = groups.get("argument")
-        if argument is not None and intent == "rename":
+        if argument is not None and intent in ("rename", "similarity"):
             argument = clean_name(argument)
         elif argument is not None:
             digits = argument.lower().replace("s", "").strip()

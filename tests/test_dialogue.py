@@ -51,7 +51,8 @@ def test_teaching_then_recognising(manager: DialogueManager) -> None:
 def test_recognising_with_nothing_learned_offers_to_learn(manager: DialogueManager) -> None:
     reply = manager.handle("what is this?").reply
     assert "I don't know any scenes yet" in reply
-    assert "this is a" in reply
+    assert "Tell me its name" in reply
+    assert "I learned 'desk'" in manager.handle("a desk").reply  # the answer teaches it
 
 
 def test_an_unrecognised_scene_names_the_closest_and_asks(manager: DialogueManager) -> None:

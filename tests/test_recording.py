@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -360,7 +361,7 @@ def test_a_recorded_tour_passes_verifies_and_reviews(tmp_path: Path) -> None:
         "run", str(EXAMPLES / "tour.txt"), "--memory", ":memory:", "--record", str(path)
     )
     assert result.returncode == 0, result.stderr
-    assert "23 of 23 expectations held" in result.stderr
+    assert re.search(r"tour.txt: \d+ turns, (\d+) of \1 expectations held", result.stderr)
     assert {"Table", "Scene hierarchy", "Dialogue", "Recognition degrees"} <= set(
         blueprint_views(path)
     )
@@ -372,5 +373,5 @@ def test_a_recorded_tour_passes_verifies_and_reviews(tmp_path: Path) -> None:
         == 0
     )
     review = scenechat("review", str(path)).stdout
-    assert "[21] you: quit" in review
+    assert re.search(r"\[\d+\] you: quit\n", review)
     assert "library ⊑ breakfast table: 0.6667" in review
