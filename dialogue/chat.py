@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 from typing import TextIO
 
 from dialogue.manager import DialogueManager
@@ -30,18 +31,28 @@ def chat(
     as_json: bool = False,
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    history: Path | None = None,
 ) -> int:
-    """Talk until the person quits or input ends; returns the exit status."""
+    """Talk until the person quits or input ends; returns the exit status.
+
+    On a terminal the line editor is prompt_toolkit's (history in `history`, completion of
+    phrases and scene names); otherwise lines are read plainly, and the prompt is still
+    printed unless the output is JSON.
+    """
     source = stdin or sys.stdin
     out = stdout or sys.stdout
-    interactive = source.isatty()
-    if interactive:
-        import readline  # noqa: F401, PLC0415 - gives input() line editing and history
+    terminal = None
+    if source is sys.stdin and source.isatty() and out.isatty() and not as_json:
+        from dialogue.terminal import TerminalInput  # noqa: PLC0415 - only for a real terminal
+
+        terminal = TerminalInput(prompt=PROMPT, history=history, names=manager.memory.names)
     if not as_json:
         print(greeting(manager, percepts=percepts), file=out, flush=True)
     while not manager.finished:
-        line = _read(source, out, show_prompt=not as_json, interactive=interactive)
+        line = terminal.read() if terminal else _read(source, out, show_prompt=not as_json)
         if line is None:
+            if not as_json:
+                print("Goodbye. I keep what I learned.", file=out, flush=True)
             break
         if not line.strip():
             continue
@@ -49,21 +60,15 @@ def chat(
     return 0
 
 
-def _read(source: TextIO, out: TextIO, *, show_prompt: bool, interactive: bool) -> str | None:
-    """One line, or None at the end of input; Ctrl-C abandons the line being typed."""
-    while True:
-        try:
-            if show_prompt and interactive:
-                return input(PROMPT)
-            if show_prompt:
-                print(PROMPT, end="", file=out, flush=True)
-            line = source.readline()
-            return line.rstrip("\n") if line else None
-        except KeyboardInterrupt:
-            print(file=out)
-        except EOFError:
-            print(file=out)
-            return None
+def _read(source: TextIO, out: TextIO, *, show_prompt: bool) -> str | None:
+    """One line from a pipe or file, or None at its end."""
+    if show_prompt:
+        print(PROMPT, end="", file=out, flush=True)
+    try:
+        line = source.readline()
+    except KeyboardInterrupt:
+        return None
+    return line.rstrip("\n") if line else None
 
 
 def _show(turn: Turn, out: TextIO, *, as_json: bool) -> None:

@@ -68,7 +68,11 @@ def _chat(options: argparse.Namespace) -> int:
     speech = _terminal() if options.percepts == "-" else None
     with percepts, _Session(options, percepts) as session:
         return chat(
-            session.manager, percepts=percepts.description, as_json=options.json, stdin=speech
+            session.manager,
+            percepts=percepts.description,
+            as_json=options.json,
+            stdin=speech,
+            history=paths.history(),
         )
 
 

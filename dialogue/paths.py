@@ -27,3 +27,7 @@ def default_memory() -> Path:
 def default_recording(now: dt.datetime | None = None) -> Path:
     stamp = (now or dt.datetime.now()).strftime("%Y%m%d-%H%M%S")
     return home() / "recordings" / f"session-{stamp}.rrd"
+
+
+def history() -> Path:
+    return home() / "history"

@@ -1,0 +1,91 @@
+"""The chat's line editor on a real terminal: prompt_toolkit, with history and completion.
+
+History is kept across sessions in the scenechat home; Tab completes the phrases scenechat
+understands and the names of learned scenes; Ctrl-C abandons the line being typed; Ctrl-D ends
+the chat. Imported only when the input is a terminal.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Iterator
+from pathlib import Path
+
+from prompt_toolkit import PromptSession
+from prompt_toolkit.completion import CompleteEvent, Completer, Completion
+from prompt_toolkit.document import Document
+from prompt_toolkit.history import FileHistory, InMemoryHistory
+
+PHRASES = (
+    "this is a ",
+    "call this a ",
+    "what does this look like?",
+    "what is this?",
+    "is this a ",
+    "how similar is this to a ",
+    "how alike are ",
+    "why?",
+    "why not a ",
+    "what would make this a ",
+    "what do you know?",
+    "forget ",
+    "rename ",
+    "undo",
+    "show scene ",
+    "help",
+    "quit",
+)
+
+
+class SceneCompleter(Completer):
+    """Phrases at the start of a line; learned scene names after them."""
+
+    def __init__(self, names: Callable[[], Iterable[str]]) -> None:
+        self._names = names
+
+    def get_completions(
+        self,
+        document: Document,
+        complete_event: CompleteEvent,  # noqa: ARG002 - prompt_toolkit's signature
+    ) -> Iterator[Completion]:
+        typed = document.text_before_cursor
+        lowered = typed.casefold()
+        for phrase in PHRASES:
+            if phrase.startswith(lowered) and phrase != lowered:
+                yield Completion(phrase, start_position=-len(typed))
+        for phrase in PHRASES:
+            if phrase.endswith(" ") and lowered.startswith(phrase):
+                rest = lowered[len(phrase) :]
+                for name in self._names():
+                    if name.casefold().startswith(rest):
+                        yield Completion(name, start_position=-len(rest))
+
+
+class TerminalInput:
+    """Reads one line at a time from the person at the terminal."""
+
+    def __init__(
+        self, *, prompt: str, history: Path | None, names: Callable[[], Iterable[str]]
+    ) -> None:
+        self._prompt = prompt
+        stored = None
+        if history is not None:
+            try:
+                history.parent.mkdir(parents=True, exist_ok=True)
+                stored = FileHistory(str(history))
+            except OSError:
+                stored = None  # no history file then; the chat works without it
+        self._session: PromptSession[str] = PromptSession(
+            history=stored or InMemoryHistory(),
+            completer=SceneCompleter(names),
+            complete_while_typing=False,
+        )
+
+    def read(self) -> str | None:
+        """The next line; None when the person ends the chat (Ctrl-D)."""
+        while True:
+            try:
+                return self._session.prompt(self._prompt)
+            except KeyboardInterrupt:
+                continue  # Ctrl-C: the line is dropped, a new prompt comes
+            except EOFError:
+                return None

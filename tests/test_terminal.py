@@ -1,0 +1,108 @@
+"""The real chat under a pseudo-terminal: the prompt, a reply, completion, Ctrl-C and Ctrl-D."""
+
+from __future__ import annotations
+
+import os
+import pty
+import re
+import select
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+
+class Terminal:
+    """scenechat running on a pseudo-terminal, as a person at a keyboard would run it."""
+
+    def __init__(self, home: Path) -> None:
+        self.leader, follower = pty.openpty()
+        environment = {
+            **os.environ,
+            "SCENECHAT_HOME": str(home),
+            "TERM": "xterm",
+            "PROMPT_TOOLKIT_NO_CPR": "1",
+        }
+        self.process = subprocess.Popen(
+            [
+                str(Path(sys.executable).with_name("scenechat")),
+                "--memory",
+                ":memory:",
+                "--no-record",
+            ],
+            stdin=follower,
+            stdout=follower,
+            stderr=follower,
+            env=environment,
+            close_fds=True,
+        )
+        os.close(follower)
+        self.screen = ""
+        self._seen = 0
+
+    def wait_for(self, text: str, timeout_s: float = 30.0) -> None:
+        """Wait until `text` appears after everything waited for so far."""
+        deadline = time.monotonic() + timeout_s
+        while text not in self.text()[self._seen :]:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise AssertionError(f"never saw {text!r}; the screen was:\n{self.text()}")
+            ready, _, _ = select.select([self.leader], [], [], remaining)
+            if ready:
+                try:
+                    self.screen += os.read(self.leader, 4096).decode("utf-8", "replace")
+                except OSError:  # the program ended
+                    break
+        self._seen = self.text().index(text, self._seen) + len(text)
+
+    def text(self) -> str:
+        """The screen without terminal control sequences."""
+        return re.sub(r"\x1b\[[0-9;?]*[A-Za-z]|\x1b[=>]|\r", "", self.screen)
+
+    def type(self, keys: str) -> None:
+        os.write(self.leader, keys.encode())
+
+    def close(self) -> int:
+        code = self.process.wait(timeout=30)
+        os.close(self.leader)
+        return code
+
+
+@pytest.fixture
+def terminal(tmp_path: Path) -> Terminal:
+    return Terminal(tmp_path / "home")
+
+
+def test_the_chat_prompts_answers_and_quits_cleanly_on_ctrl_d(
+    terminal: Terminal, tmp_path: Path
+) -> None:
+    terminal.wait_for("you>")
+    terminal.type("this is a reading desk\r")
+    terminal.wait_for("I learned 'reading desk' from hasBookRight 0.80.")
+    terminal.wait_for("you>")
+    terminal.type("half a line that I do not want\x03")  # Ctrl-C drops the line
+    terminal.wait_for("you>")
+    terminal.type("what is this?\r")
+    terminal.wait_for("This is reading desk (definitely, 1.00).")
+    terminal.wait_for("you>")
+    terminal.type("\x04")  # Ctrl-D
+    terminal.wait_for("Goodbye")
+    assert terminal.close() == 0
+    assert "I did not understand" not in terminal.text()
+    history = (tmp_path / "home" / "history").read_text()
+    assert "this is a reading desk" in history  # kept for the next session
+
+
+def test_tab_completes_phrases_and_scene_names(terminal: Terminal) -> None:
+    terminal.wait_for("you>")
+    terminal.type("this is a breakfast table\r")
+    terminal.wait_for("I learned 'breakfast table'")
+    terminal.wait_for("you>")
+    terminal.type("is this a brea\t\r")
+    terminal.wait_for("Yes: this is breakfast table (definitely, 1.00).")
+    terminal.wait_for("you>")
+    terminal.type("quit\r")
+    terminal.wait_for("Goodbye")
+    assert terminal.close() == 0
