@@ -19,12 +19,12 @@ def main() -> int:
     parser.add_argument(
         "--only",
         nargs="+",
-        choices=["scale", "m1", "reference", "recording"],
+        choices=["scale", "m1", "reference", "recording", "latency"],
         help="run only these groups",
     )
     parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
     options = parser.parse_args()
-    groups = options.only or ["scale", "m1", "reference", "recording"]
+    groups = options.only or ["scale", "m1", "reference", "recording", "latency"]
     report: dict[str, Any] = {
         "machine": {
             "python": sys.version.split()[0],
@@ -46,6 +46,10 @@ def main() -> int:
         from bench import recording  # noqa: PLC0415 - imports rerun
 
         report["recording"] = recording.run([20, 200])
+    if "latency" in groups:
+        from bench import latency  # noqa: PLC0415
+
+        report["latency"] = latency.run(scenes=100 if options.quick else 1000)
     if options.json:
         Path(options.json).write_text(
             json.dumps(report, indent=2, default=_plain), encoding="utf-8"

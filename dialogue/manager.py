@@ -16,6 +16,8 @@ import traceback
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from dialogue import replies
 from dialogue.errors import SceneNameError, UnknownSceneError
 from dialogue.explanations import explanation, what_is_missing
@@ -40,6 +42,10 @@ from reasoner import (
 )
 
 Observer = Callable[[TurnEvent], None]
+LIST_NAMES = 20
+"""A list reply names this many scenes; the JSON `scenes` key has them all."""
+LIST_RELATIONS = 12
+"""...and the strongest this many relations; the JSON `hierarchy` key has every pair."""
 
 
 class DialogueManager:
@@ -251,20 +257,24 @@ class DialogueManager:
 
     def _on_list(self, utterance: str, _: Request) -> Turn:
         names = self.memory.names()
-        edges = tuple(
-            Subsumption(sub, sup, degree)
-            for (sub, sup), degree in sorted(
-                self.memory.hierarchy.items(), key=lambda item: (-item[1], item[0])
-            )
-        )
+        edges = _strongest_first(self.memory.hierarchy)
         if not names:
             reply = "I don't know any scenes yet. Show me one and say 'this is a ...'."
         else:
+            shown = list(names[:LIST_NAMES]) + (
+                [f"{len(names) - LIST_NAMES} more"] if len(names) > LIST_NAMES else []
+            )
             reply = f"I know {len(names)} scene{'s' if len(names) != 1 else ''}: "
-            reply += replies.joined(list(names)) + "."
+            reply += replies.joined(shown) + "."
             if edges:
                 reply += " " + " ".join(
-                    f"{e.sub} is a kind of {replies.graded(e.sup, e.degree)}." for e in edges
+                    f"{e.sub} is a kind of {replies.graded(e.sup, e.degree)}."
+                    for e in edges[:LIST_RELATIONS]
+                )
+            if len(edges) > LIST_RELATIONS:
+                reply += (
+                    f" And {len(edges) - LIST_RELATIONS} weaker relations: ask 'how is A related "
+                    "to B?' about any two."
                 )
         return self._turn(utterance, "list", reply, scenes=names, hierarchy=edges)
 
@@ -475,6 +485,21 @@ class DialogueManager:
             except Exception as error:  # noqa: BLE001 - an observer must never end a conversation
                 self._observers.remove(observer)
                 print(f"scenechat: an observer failed and was turned off: {error}", file=sys.stderr)
+
+
+def _strongest_first(hierarchy: Hierarchy) -> tuple[Subsumption, ...]:
+    """Every pair, highest degree first, ties in the order the scenes were taught."""
+    order = np.lexsort((hierarchy.sup, hierarchy.sub, -hierarchy.degrees))
+    labels = hierarchy.labels
+    return tuple(
+        Subsumption(labels[a], labels[b], d)
+        for a, b, d in zip(
+            hierarchy.sub[order].tolist(),
+            hierarchy.sup[order].tolist(),
+            hierarchy.degrees[order].tolist(),
+            strict=True,
+        )
+    )
 
 
 @dataclass(frozen=True, slots=True)

@@ -1,0 +1,113 @@
+"""Every turn's latency at 1,000 learned scenes, from the `ms` each turn reports.
+
+A memory of 1,000 typical scenes (bench/workload.py) plus the paper's three, then the tour's
+kinds of utterance against it, many times over: recognise, similarity, explain, what is missing,
+relations, list, teach, widen, rename, forget, undo, help, typos. Target: every turn within
+100 ms. Also the time from starting `scenechat` to its first prompt (target 1.5 s), in a new
+process with the recording on, as a person starts it.
+"""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+from bench import workload
+from bench.timing import percentile, print_table
+from dialogue import IN_MEMORY, DialogueManager, SceneMemory
+from grounding import demo_frame
+
+ROUNDS = 20
+UTTERANCES = (
+    "what is this?",
+    "is this a Scene2?",
+    "why?",
+    "why not Scene3?",
+    "what would make this a Scene3?",
+    "how alike are Scene2 and Scene3?",
+    "whta is this",
+    "what do you know?",
+    "help",
+)
+TARGET_MS = 100.0
+FIRST_PROMPT_TARGET_S = 1.5
+
+
+def run(*, scenes: int = 1000) -> dict[str, Any]:
+    memory = SceneMemory.open(IN_MEMORY)
+    memory.learn_many(
+        (f"s{i}", s) for i, s in enumerate(workload.scenes(scenes, kind="typical", seed=5))
+    )
+    manager = DialogueManager(memory, frame=demo_frame("S1"))
+    for k in (1, 2, 3):
+        manager.handle(f"show scene {k}")
+        manager.handle(f"this is Scene{k}")
+    by_intent: dict[str, list[float]] = defaultdict(list)
+    for round_ in range(ROUNDS):
+        manager.handle(f"show scene {round_ % 3 + 1}")
+        for utterance in UTTERANCES:
+            turn = manager.handle(utterance)
+            by_intent[turn.intent].append(turn.ms)
+        for utterance in (
+            f"this is a table {round_}",
+            f"rename table {round_} to desk {round_}",
+            f"forget desk {round_}",
+            "undo",
+            "show scene 1",
+            "this is Scene2",
+            "yes",
+            "undo",
+        ):
+            turn = manager.handle(utterance)
+            by_intent[turn.intent].append(turn.ms)
+    rows = [
+        [intent, len(ms), statistics.median(ms), percentile(ms, 0.95), max(ms)]
+        for intent, ms in sorted(by_intent.items())
+    ]
+    worst = max(max(ms) for ms in by_intent.values())
+    first_prompt = _first_prompt_s()
+    turns = sum(len(v) for v in by_intent.values())
+    print_table(
+        f"Turn latency at {len(memory)} learned scenes ({turns} turns; ms as each turn reports)",
+        ["intent", "turns", "median", "p95", "max"],
+        rows,
+    )
+    print(
+        f"  slowest turn {worst:.2f} ms (target {TARGET_MS:.0f} ms); first prompt after "
+        f"{first_prompt:.2f} s (target {FIRST_PROMPT_TARGET_S} s)"
+    )
+    return {
+        "scenes": len(memory),
+        "by_intent": {
+            r[0]: {"turns": r[1], "median_ms": r[2], "p95_ms": r[3], "max_ms": r[4]} for r in rows
+        },
+        "slowest_turn_ms": worst,
+        "first_prompt_s": first_prompt,
+        "targets_met": worst <= TARGET_MS and first_prompt <= FIRST_PROMPT_TARGET_S,
+    }
+
+
+def _first_prompt_s() -> float:
+    """Seconds from starting `scenechat` (recording on) until its prompt is printed."""
+    script = Path(sys.executable).with_name("scenechat")
+    with tempfile.TemporaryDirectory() as home:
+        started = time.perf_counter()
+        process = subprocess.Popen(
+            [str(script), "--memory", ":memory:", "--record", f"{home}/s.rrd"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        assert process.stdout is not None
+        seen = ""
+        while "you> " not in seen:
+            seen += process.stdout.read(1)
+        elapsed = time.perf_counter() - started
+        process.communicate("quit\n", timeout=60)
+    return elapsed
