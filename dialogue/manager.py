@@ -31,7 +31,17 @@ from dialogue.understanding import (
     clean_name,
     understand,
 )
-from grounding import Frame, GroundedScene, demo_frame, ground
+from grounding import (
+    Frame,
+    GroundedScene,
+    PerceivedObject,
+    Resolution,
+    demo_frame,
+    ground,
+    relation_degrees,
+    resolve,
+)
+from grounding.referring import RELATION_PHRASES
 from reasoner import (
     GeneralisationError,
     Hierarchy,
@@ -317,6 +327,75 @@ class DialogueManager:
             return self._turn(utterance, "forget", self._unknown_name_reply(name))
         return self._turn(utterance, "forget", f"I forgot {stored!r}.")
 
+    # -- the table: describe and locate ----------------------------------------------------
+    def _on_describe(self, utterance: str, _: Request) -> Turn:
+        objects = self.world.frame.objects
+        if not objects:
+            return self._turn(utterance, "describe", "I see nothing on the table.")
+        things = [f"{o.id} ({_typed(*o.likeliest_type())})" for o in objects[:DESCRIBE_OBJECTS]]
+        if len(objects) > DESCRIBE_OBJECTS:
+            things.append(f"{len(objects) - DESCRIBE_OBJECTS} more")
+        relations = sorted(self.world.relations(), key=lambda r: -r.degree)[:DESCRIBE_RELATIONS]
+        plural = "s" if len(objects) != 1 else ""
+        reply = f"I see {len(objects)} object{plural}: {replies.joined(things)}."
+        if relations:
+            reply += " " + " ".join(
+                f"{_relation_text(r.target, r.relation, r.reference, r.degree)}." for r in relations
+            )
+        return self._turn(utterance, "describe", reply, scene=self.world.individual)
+
+    def _on_locate(self, utterance: str, request: Request) -> Turn:
+        phrase = request.name or ""
+        found = resolve(self.world, phrase)
+        if not found.candidates:
+            return self._turn(utterance, "locate", _not_found(phrase, found))
+        if found.ambiguous:
+            options = replies.alternatives(
+                [f"{i} ({replies.degree_text(d)})" for i, d in found.candidates[:3]]
+            )
+            return self._turn(utterance, "clarify", f"Which one do you mean: {options}?")
+        landmark, degree = found.candidates[0]
+        if request.argument:
+            return self._related_to(utterance, request.argument, landmark)
+        own = [r for r in self.world.relations() if landmark in (r.reference, r.target)]
+        own.sort(key=lambda r: -r.degree)
+        if not own:
+            return self._turn(
+                utterance, "locate", f"{landmark} is on the table, apart from the rest."
+            )
+        said = [
+            _relation_text(r.target, r.relation, r.reference, r.degree)
+            for r in own[:DESCRIBE_RELATIONS]
+        ]
+        reply = f"{landmark} ({replies.degree_text(degree)}): " + "; ".join(said) + "."
+        return self._turn(utterance, "locate", reply)
+
+    def _related_to(self, utterance: str, relation_words: str, landmark: str) -> Turn:
+        relation = dict(RELATION_PHRASES).get(relation_words.casefold(), "near")
+        index = {o.id: i for i, o in enumerate(self.world.frame.objects)}
+        degrees = relation_degrees(self.world, relation)[index[landmark]]
+        found = sorted(
+            (
+                (o.id, float(degrees[i]))
+                for o, i in zip(self.world.frame.objects, range(len(index)), strict=True)
+                if degrees[i] > 0
+            ),
+            key=lambda c: -c[1],
+        )
+        phrase = relation.replace("_", " ")
+        if not found:
+            return self._turn(utterance, "locate", f"Nothing is {phrase} {landmark}.")
+        listed = [
+            f"{i} at {replies.degree_text(d)} ({_typed(*self._object(i).likeliest_type())})"
+            for i, d in found
+        ]
+        return self._turn(
+            utterance, "locate", f"{phrase.capitalize()} {landmark}: {replies.joined(listed)}."
+        )
+
+    def _object(self, object_id: str) -> PerceivedObject:
+        return next(o for o in self.world.frame.objects if o.id == object_id)
+
     # -- similarity and explanations -----------------------------------------------------
     def _on_similarity(self, utterance: str, request: Request) -> Turn:
         named = self._named(utterance, "similarity", request.name or "")
@@ -485,6 +564,28 @@ class DialogueManager:
             except Exception as error:  # noqa: BLE001 - an observer must never end a conversation
                 self._observers.remove(observer)
                 print(f"scenechat: an observer failed and was turned off: {error}", file=sys.stderr)
+
+
+DESCRIBE_OBJECTS = 12
+DESCRIBE_RELATIONS = 8
+
+
+def _typed(type_name: str, degree: float) -> str:
+    """`a book, 0.80`."""
+    article = "an" if type_name[:1].lower() in "aeiou" else "a"
+    return f"{article} {type_name.lower()}, {replies.degree_text(degree)}"
+
+
+def _relation_text(target: str, relation: str, reference: str, degree: float) -> str:
+    """`D is right of B (0.90)`."""
+    return f"{target} is {relation.replace('_', ' ')} {reference} ({replies.degree_text(degree)})"
+
+
+def _not_found(phrase: str, found: Resolution) -> str:
+    if found.unknown_word is not None:
+        hint = f" Did you mean {found.suggestion!r}?" if found.suggestion else ""
+        return f"I don't know what {found.unknown_word!r} is.{hint}"
+    return f"I see no {phrase.strip()} here."
 
 
 def _strongest_first(hierarchy: Hierarchy) -> tuple[Subsumption, ...]:

@@ -72,6 +72,8 @@ HELP = """I understand:
   why? / why not a NAME?                 explain a degree, feature by feature
   what would make this a NAME?           what this scene lacks to be NAME
   how alike are NAME and NAME?           how two learned scenes relate
+  what do you see? / where is the cup?   describe the table / find an object on it
+  what is left of the book?              what stands in a relation to an object
   what do you know?                      list the scenes I learned and how they relate
   forget NAME / rename NAME to NEW       forget or rename a scene
   undo                                   take back the last change (teach, forget, rename)

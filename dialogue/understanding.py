@@ -51,6 +51,17 @@ _PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
             r"(?:show|use|switch to|load|go to)(?: me)?(?: the)?(?: demo)?(?: scene| table)?\s*"
             r"(?P<argument>s?\s*[1-3]|one|two|three)",
         ),
+        (
+            "describe",
+            r"(?:what do you see|what can you see|describe (?:the |this )?(?:table|scene)"
+            r"|what(?: is|'s) on the table|show me the table|look at the table)",
+        ),
+        (
+            "locate",
+            r"what(?: is|'s)\s+(?P<argument>left of|right of|in front of|behind|above|below|near"
+            r"|next to|under|on)\s+(?P<name>.+)",
+        ),
+        ("locate", r"where(?: is|'s| are)\s+(?P<name>.+)"),
         ("undo", r"(?:undo(?: that| it| the last (?:thing|change|step))?|take (?:that|it) back)"),
         ("yes", r"(?:yes|y|yeah|yep|sure|ok|okay|do it|please do|go ahead)"),
         ("no", r"(?:no|n|nope|don't|do not|cancel|never mind|leave it)"),
@@ -112,7 +123,7 @@ _KEY_WORDS_TEXT = """
     scenes show hierarchy help quit exit bye goodbye forget about rename into call name learn
     remember undo that take back yes yeah why not how similar alike related close are and would
     make missing need become explain the use switch load demo table one two three think can say
-    commands much
+    commands much see describe where left right front behind above below near
 """
 KEYWORDS = frozenset(_KEY_WORDS_TEXT.split())
 TYPO_SCORE = 0.75
@@ -177,7 +188,7 @@ def _matched(utterance: str) -> Request:
         groups = match.groupdict()
         name = clean_name(groups["name"]) if groups.get("name") else None
         argument = groups.get("argument")
-        if argument is not None and intent in ("rename", "similarity"):
+        if argument is not None and intent in ("rename", "similarity", "locate"):
             argument = clean_name(argument)
         elif argument is not None:
             digits = argument.lower().replace("s", "").strip()

@@ -15,6 +15,7 @@ from grounding.frame import (
     parse_frame,
     parse_frame_text,
 )
+from grounding.referring import DEFAULT_SYNONYMS, Resolution, relation_degrees, resolve
 from grounding.scene import GroundedScene, RelationDegree, ground
 from grounding.spatial import directional_degrees
 from grounding.stream import FrameStream
@@ -24,6 +25,7 @@ __all__ = [
     "CONVERSES",
     "DEFAULT_DEMO_SCENE",
     "DEFAULT_SIZE_M",
+    "DEFAULT_SYNONYMS",
     "DEMO_SCENES",
     "GEOMETRIC_RELATIONS",
     "RELATION_LABELS",
@@ -35,10 +37,13 @@ __all__ = [
     "GroundingError",
     "PerceivedObject",
     "RelationDegree",
+    "Resolution",
     "demo_frame",
     "directional_degrees",
     "ground",
     "load_frame",
     "parse_frame",
     "parse_frame_text",
+    "relation_degrees",
+    "resolve",
 ]

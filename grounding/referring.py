@@ -1,0 +1,160 @@
+"""Referring expressions: "the cup", "C", "the book left of the cup", resolved with degrees.
+
+An object is referred to by its id or by a type word ("cup", or a synonym such as "mug"). With a
+landmark ("the book left of the cup"), an object's degree is its type degree combined (min)
+with the best landmark it stands in that relation to:
+
+    deg(x) = min(T(x), max over landmarks l of min(deg(l), R(l, x)))
+
+where R(l, x) reads "x is R of l". When the two best candidates are close, the robot asks which
+one is meant; a word that is no known type gets a "did you mean" from the type names.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from grounding.scene import GroundedScene
+from grounding.vocabulary import CONVERSES
+
+FloatArray = npt.NDArray[np.float64]
+
+DEFAULT_SYNONYMS: Mapping[str, str] = {
+    "mug": "Cup",
+    "glass": "Cup",
+    "cups": "Cup",
+    "novel": "Book",
+    "notebook": "Book",
+    "books": "Book",
+}
+"""Words people say for a type; extend per robot with `synonyms=`."""
+
+RELATION_PHRASES: tuple[tuple[str, str], ...] = (
+    ("in front of", "in_front_of"),
+    ("left of", "left_of"),
+    ("right of", "right_of"),
+    ("to the left of", "left_of"),
+    ("to the right of", "right_of"),
+    ("behind", "behind"),
+    ("above", "above"),
+    ("over", "above"),
+    ("on", "above"),
+    ("below", "below"),
+    ("under", "below"),
+    ("near", "near"),
+    ("next to", "near"),
+    ("beside", "near"),
+)
+CLOSE_DEGREES = 0.1
+"""Two candidates closer than this are both named, and the robot asks."""
+
+_ARTICLES = re.compile(r"^(?:the|a|an|that|this)\s+", re.IGNORECASE)
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """Objects the phrase may mean, best first, with degrees > 0 (and why none, if none)."""
+
+    candidates: tuple[tuple[str, float], ...] = ()
+    unknown_word: str | None = None
+    suggestion: str | None = None
+    types: tuple[str, ...] = field(default=())
+
+    @property
+    def ambiguous(self) -> bool:
+        return (
+            len(self.candidates) > 1
+            and self.candidates[0][1] - self.candidates[1][1] < CLOSE_DEGREES
+        )
+
+
+def relation_degrees(world: GroundedScene, word: str) -> FloatArray:
+    """R[l, x] for "x is `word` of l", using the converse relation when only it was given."""
+    n = len(world.frame.objects)
+    degrees: FloatArray = np.zeros((n, n))
+    if word in world.relation_words:
+        degrees = world.relation_degrees[world.relation_words.index(word)]
+    elif (converse := CONVERSES.get(word)) in world.relation_words:
+        degrees = world.relation_degrees[world.relation_words.index(str(converse))].T
+    return degrees
+
+
+def split_relation(phrase: str) -> tuple[str, str, str] | None:
+    """("book", "left_of", "the cup") from "the book left of the cup", or None."""
+    text = _ARTICLES.sub("", phrase.strip())
+    for words, relation in sorted(RELATION_PHRASES, key=lambda item: -len(item[0])):
+        match = re.match(rf"(?P<head>.+?)\s+{words}\s+(?P<landmark>.+)$", text, re.IGNORECASE)
+        if match:
+            return match["head"], relation, match["landmark"]
+    return None
+
+
+def resolve(
+    world: GroundedScene, phrase: str, *, synonyms: Mapping[str, str] = DEFAULT_SYNONYMS
+) -> Resolution:
+    """The objects `phrase` refers to in `world`."""
+    split = split_relation(phrase)
+    if split is None:
+        return _simple(world, phrase, synonyms)
+    head, relation, landmark_phrase = split
+    heads = _simple(world, head, synonyms)
+    landmarks = _simple(world, landmark_phrase, synonyms)
+    if not heads.candidates or not landmarks.candidates:
+        return heads if not heads.candidates else landmarks
+    index = {o.id: i for i, o in enumerate(world.frame.objects)}
+    degrees = relation_degrees(world, relation)
+    scored = []
+    for object_id, type_degree in heads.candidates:
+        best = max(
+            (
+                min(l_degree, float(degrees[index[l_id], index[object_id]]))
+                for l_id, l_degree in landmarks.candidates
+                if l_id != object_id
+            ),
+            default=0.0,
+        )
+        if min(type_degree, best) > 0.0:
+            scored.append((object_id, min(type_degree, best)))
+    return Resolution(tuple(sorted(scored, key=lambda c: -c[1])), types=heads.types)
+
+
+def _simple(world: GroundedScene, phrase: str, synonyms: Mapping[str, str]) -> Resolution:
+    word = _ARTICLES.sub("", phrase.strip()).strip(" ?.!")
+    for item in world.frame.objects:
+        if item.id == word:
+            return Resolution(((item.id, 1.0),))
+    type_name = _type_of(word, world.type_names, synonyms)
+    if type_name is None:
+        return Resolution(
+            unknown_word=word, suggestion=_suggestion(word, world.type_names, synonyms)
+        )
+    found = [
+        (o.id, o.type_degree(type_name))
+        for o in world.frame.objects
+        if o.type_degree(type_name) > 0
+    ]
+    return Resolution(tuple(sorted(found, key=lambda c: -c[1])), types=(type_name,))
+
+
+def _type_of(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]) -> str | None:
+    folded = word.casefold()
+    for name in type_names:
+        if folded in (name.casefold(), name.casefold() + "s"):
+            return name
+    synonym = synonyms.get(folded)
+    return synonym if synonym in type_names else None
+
+
+def _suggestion(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]) -> str | None:
+    from rapidfuzz import fuzz, process  # noqa: PLC0415 - only for words it does not know
+
+    choices = [*type_names, *(s for s, t in synonyms.items() if t in type_names)]
+    best = process.extractOne(word, choices, scorer=fuzz.WRatio, processor=str.casefold)
+    if best is None or best[1] < 70:
+        return None
+    return synonyms.get(best[0], best[0]) if best[0] in synonyms else best[0]
