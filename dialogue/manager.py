@@ -52,6 +52,8 @@ from reasoner import (
 )
 
 Observer = Callable[[TurnEvent], None]
+CONFIRM_WHEN_GUESSED = frozenset({"teach", "forget", "rename", "undo", "yes", "no", "quit"})
+"""Intents that change memory or end the chat: never acted on from a typo-corrected guess."""
 LIST_NAMES = 20
 """A list reply names this many scenes; the JSON `scenes` key has them all."""
 LIST_RELATIONS = 12
@@ -129,6 +131,10 @@ class DialogueManager:
             return self._settle(utterance, pending, accept=request.intent == "yes")
         if pending is not None and pending.kind == "name" and request.intent == "unknown":
             return self._teach_as(utterance, clean_name(_strip_article(utterance)))
+        if request.corrected is not None and request.intent in CONFIRM_WHEN_GUESSED:
+            self._pending = Pending("utterance", request.corrected, self.world.individual)
+            reply = f"Did you mean \u201c{request.corrected}\u201d? (yes/no)"
+            return self._turn(utterance, "clarify", reply)
         handler = getattr(self, f"_on_{request.intent}")
         turn: Turn = handler(utterance, request)
         if request.corrected is not None:
@@ -216,6 +222,8 @@ class DialogueManager:
 
     def _settle(self, utterance: str, pending: Pending, *, accept: bool) -> Turn:
         name, example = pending.name, pending.example
+        if pending.kind == "utterance":
+            return self._answer(name) if accept else self._turn(utterance, "clarify", "All right.")
         if pending.kind == "forget":
             return (
                 self._on_forget(utterance, Request("forget", name=name))

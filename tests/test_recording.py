@@ -325,6 +325,10 @@ def test_review_web_serves_the_viewer_on_loopback_only(paper_recording: Path) ->
     finally:
         process.terminate()
         process.wait(timeout=30)
+    deadline = time.monotonic() + 10
+    while listening_addresses(port) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert listening_addresses(port) == set()  # the viewer stopped with scenechat
 
 
 def test_chat_connect_streams_to_a_running_viewer_server() -> None:
@@ -351,8 +355,12 @@ def test_chat_connect_streams_to_a_running_viewer_server() -> None:
         assert "This is desk (definitely, 1.00)." in result.stdout
         assert "recording to" not in result.stderr
     finally:
-        server.terminate()
-        server.wait(timeout=30)
+        server.send_signal(signal.SIGINT)  # rerun's servers stop on Ctrl-C
+        try:
+            server.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            server.kill()
+            server.wait()
 
 
 def test_a_recorded_tour_passes_verifies_and_reviews(tmp_path: Path) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -61,12 +62,27 @@ def serve_web(recording: Path, *, port: int) -> int:
     except OSError as error:
         print(f"scenechat: cannot start the rerun viewer ({error.strerror})", file=sys.stderr)
         return 2
+    # The viewer must not outlive us, however we are stopped (Ctrl-C, or a SIGTERM).
+    previous = signal.signal(signal.SIGTERM, lambda *_: process.send_signal(signal.SIGINT))
     try:
         return process.wait()
     except KeyboardInterrupt:
-        process.terminate()
-        process.wait()
         return 0
+    finally:
+        _stop(process)
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _stop(process: subprocess.Popen[bytes]) -> None:
+    """rerun's servers stop on Ctrl-C (SIGINT), not on SIGTERM; kill one that lingers."""
+    if process.poll() is not None:
+        return
+    process.send_signal(signal.SIGINT)
+    try:
+        process.wait(timeout=5)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
 
 
 def _print_classes(recording: Path, entities: list[str]) -> None:
