@@ -26,7 +26,8 @@ MAX_OBJECTS = 10_000
 _TYPE_NAME = re.compile(r"[A-Z][A-Za-z0-9]*\Z")
 _OBJECT_KEYS = frozenset({"id", "types", "position", "size"})
 _RELATION_KEYS = frozenset({"relation", "reference", "target", "degree"})
-_FRAME_KEYS = frozenset({"objects", "relations"})
+_FRAME_KEYS = frozenset({"objects", "relations", "observer"})
+_OBSERVER_KEYS = frozenset({"yaw_deg"})
 
 Vector3 = tuple[float, float, float]
 
@@ -65,6 +66,8 @@ class Frame:
     objects: tuple[PerceivedObject, ...]
     relations: tuple[GivenRelation, ...] | None
     source: str
+    observer_yaw_rad: float = 0.0
+    """Whose left and right: 0 is the robot's view; pi is someone facing it across the table."""
 
     def object_ids(self) -> tuple[str, ...]:
         return tuple(o.id for o in self.objects)
@@ -114,7 +117,19 @@ def parse_frame(data: object, *, source: str) -> Frame:
     relations = None
     if "relations" in data:
         relations = _relations(data["relations"], where, {o.id for o in objects})
-    return Frame(objects=objects, relations=relations, source=source)
+    yaw = _observer_yaw(data["observer"], where) if "observer" in data else 0.0
+    return Frame(objects=objects, relations=relations, source=source, observer_yaw_rad=yaw)
+
+
+def _observer_yaw(value: object, where: _Where) -> float:
+    """The observer's turn about +z, from `{"yaw_deg": degrees}` (counter-clockwise)."""
+    if not isinstance(value, Mapping):
+        raise where.error("observer", 'an object such as {"yaw_deg": 180}', value)
+    _check_keys(value, _OBSERVER_KEYS, where, "observer")
+    yaw = _number(value.get("yaw_deg"))
+    if yaw is None:
+        raise where.error("observer.yaw_deg", "a number of degrees", value.get("yaw_deg"))
+    return math.radians(yaw)
 
 
 def _refuse_constant(name: str) -> float:

@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from grounding.frame import Frame, GivenRelation
-from grounding.spatial import directional_degrees
+from grounding.spatial import spatial_relations
 from grounding.vocabulary import GEOMETRIC_RELATIONS, RELATION_LABELS
 from reasoner import SceneIndividual, scene_individual
 
@@ -82,9 +82,10 @@ def _given_relations(
 
 
 def _geometric_relations(frame: Frame) -> tuple[tuple[str, ...], FloatArray]:
-    positions = np.array([o.position_in_table_m for o in frame.objects], dtype=float)
-    if len(frame.objects) == 0:
+    n = len(frame.objects)
+    if n == 0:
         return GEOMETRIC_RELATIONS, np.zeros((len(GEOMETRIC_RELATIONS), 0, 0))
-    return GEOMETRIC_RELATIONS, np.stack(
-        [directional_degrees(positions, word) for word in GEOMETRIC_RELATIONS]
-    )
+    positions = np.array([o.position_in_table_m for o in frame.objects], dtype=float)
+    halves = np.array([o.size_m for o in frame.objects], dtype=float) / 2.0
+    relations = spatial_relations(positions, halves, yaw_rad=frame.observer_yaw_rad)
+    return GEOMETRIC_RELATIONS, np.stack([relations[word] for word in GEOMETRIC_RELATIONS])

@@ -27,8 +27,8 @@ CONVERSES: dict[str, str] = {
     "near": "near",
 }
 
-GEOMETRIC_RELATIONS: tuple[str, ...] = ("right_of", "left_of")
-"""What a frame without explicit relations is grounded with (a first model: see spatial.py)."""
+GEOMETRIC_RELATIONS: tuple[str, ...] = tuple(RELATION_LABELS)
+"""What a frame without explicit relations is grounded with (see spatial.py)."""
 
 
 def relation_label(word: str) -> str:

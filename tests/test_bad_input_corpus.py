@@ -394,7 +394,8 @@ def test_bad_stream_lines_are_reported_and_skipped(
     if case.status == 0:
         assert "percepts stay as they were" in result.stderr or "skipped" in result.stderr
         (turn,) = (json.loads(line) for line in result.stdout.splitlines())
-        assert turn["scene"] == {"hasBookLeft": 1.0, "hasBookRight": 1.0}  # the good line's
+        good = {"hasBookLeft": 1.0, "hasBookNear": 0.8, "hasBookRight": 1.0}
+        assert turn["scene"] == pytest.approx(good)  # the good line's
     assert digest(memory) == before
 
 

@@ -8,6 +8,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 from tests.test_cli import scenechat
 
 TWO_BOOKS = {
@@ -48,15 +50,21 @@ def test_a_followed_file_gives_the_newest_frame_at_each_turn(tmp_path: Path) -> 
     second = json.loads(process.stdout.readline())
     process.stdin.close()
     assert process.wait(timeout=30) == 0
-    assert first["scene"] == {"hasBookLeft": 1.0, "hasBookRight": 0.8}
-    assert second["scene"] == {"hasBookLeft": 1.0, "hasCupRight": 0.9}
+    # 10 cm boxes 30 cm apart: near to (0.30 - 0.20) / 0.25 = 0.4 (see grounding/spatial.py)
+    assert first["scene"] == pytest.approx(
+        {"hasBookLeft": 1.0, "hasBookNear": 0.8, "hasBookRight": 0.8}
+    )
+    assert second["scene"] == pytest.approx(
+        {"hasBookLeft": 1.0, "hasBookNear": 0.4, "hasCupNear": 0.4, "hasCupRight": 0.9}
+    )
     assert second["matches"] == []
 
 
 def test_a_stream_on_standard_input_feeds_a_script(tmp_path: Path) -> None:
     script = tmp_path / "s.txt"
     script.write_text(
-        "this is a shelf\n< I learned 'shelf' from hasBookLeft 1.00, hasBookRight 0.80\n"
+        "this is a shelf\n"
+        "< I learned 'shelf' from hasBookLeft 1.00, hasBookNear 0.80, hasBookRight 0.80\n"
     )
     lines = json.dumps(TWO_BOOKS) + "\n"
     result = scenechat(
