@@ -58,16 +58,18 @@ def directional_degrees(
 ) -> FloatArray:
     """degrees[r, t] of "t is `relation` of r" (right_of, left_of, behind, in_front_of)."""
     xy = np.asarray(positions_in_table_m, dtype=float)[:, :2]
-    offsets = xy[None, :, :] - xy[:, None, :]  # [r, t] = t - r
-    lengths = np.hypot(offsets[..., 0], offsets[..., 1])
-    heading = yaw_rad + _DIRECTIONS[relation]
-    direction = np.array([np.cos(heading), np.sin(heading)])
-    cosines = (offsets @ direction) / np.where(lengths > COINCIDENT_M, lengths, 1.0)
-    angles = np.arccos(np.clip(cosines, -1.0, 1.0))
-    degrees = np.clip(1.0 - 2.0 * angles / np.pi, 0.0, 1.0)
-    degrees[degrees < ROUNDING_FLOOR] = 0.0  # cos(pi) is not exactly -1: no 1e-17 "relations"
-    result: FloatArray = np.where(lengths > COINCIDENT_M, degrees, 0.0)
-    return result
+    dx = xy[None, :, 0] - xy[:, None, 0]  # [r, t] = t - r
+    dy = xy[None, :, 1] - xy[:, None, 1]
+    return _directional(dx, dy, np.sqrt(dx * dx + dy * dy), yaw_rad + _DIRECTIONS[relation])
+
+
+def _directional(dx: FloatArray, dy: FloatArray, lengths: FloatArray, heading: float) -> FloatArray:
+    """1 - 2 theta / pi where the offset lies within 90 degrees of `heading`, else 0."""
+    along = dx * np.cos(heading) + dy * np.sin(heading)
+    cosines = along / np.where(lengths > COINCIDENT_M, lengths, np.inf)  # 0 where coincident
+    degrees: FloatArray = 1.0 - (2.0 / np.pi) * np.arccos(np.clip(cosines, 0.0, 1.0))
+    degrees[degrees < ROUNDING_FLOOR] = 0.0  # cos(pi/2) is not exactly 0: no 1e-17 "relations"
+    return degrees
 
 
 def above_degrees(positions_in_table_m: npt.ArrayLike, half_sizes_m: npt.ArrayLike) -> FloatArray:
@@ -75,9 +77,10 @@ def above_degrees(positions_in_table_m: npt.ArrayLike, half_sizes_m: npt.ArrayLi
     centres = np.asarray(positions_in_table_m, dtype=float)
     halves = np.asarray(half_sizes_m, dtype=float)
     overlap = _footprint_overlap(centres[:, :2], halves[:, :2])
-    rise = centres[None, :, 2] - centres[:, None, 2]
-    heights = halves[:, None, 2] + halves[None, :, 2]
-    degrees: FloatArray = overlap * np.clip(rise / heights, 0.0, 1.0)
+    degrees = np.zeros_like(overlap)
+    r, t = np.nonzero(overlap)  # footprints rarely overlap: work on those pairs only
+    rise = (centres[t, 2] - centres[r, 2]) / (halves[r, 2] + halves[t, 2])
+    degrees[r, t] = overlap[r, t] * np.clip(rise, 0.0, 1.0)
     np.fill_diagonal(degrees, 0.0)
     return degrees
 
@@ -86,13 +89,17 @@ def near_degrees(positions_in_table_m: npt.ArrayLike, half_sizes_m: npt.ArrayLik
     """degrees[r, t] of "t is near r" (symmetric)."""
     centres = np.asarray(positions_in_table_m, dtype=float)
     halves = np.asarray(half_sizes_m, dtype=float)
-    gaps = np.maximum(
-        np.abs(centres[None, :, :] - centres[:, None, :])
-        - (halves[None, :, :] + halves[:, None, :]),
-        0.0,
+    squared = np.zeros((len(centres), len(centres)))
+    for axis in range(3):
+        gap = np.abs(centres[None, :, axis] - centres[:, None, axis])
+        gap -= halves[None, :, axis] + halves[:, None, axis]
+        np.maximum(gap, 0.0, out=gap)
+        squared += gap * gap
+    degrees = np.zeros_like(squared)
+    close = squared < NEAR_FAR_M**2
+    degrees[close] = np.clip(
+        (NEAR_FAR_M - np.sqrt(squared[close])) / (NEAR_FAR_M - NEAR_TOUCH_M), 0.0, 1.0
     )
-    distance = np.sqrt(np.einsum("rtk,rtk->rt", gaps, gaps))
-    degrees: FloatArray = np.clip((NEAR_FAR_M - distance) / (NEAR_FAR_M - NEAR_TOUCH_M), 0.0, 1.0)
     np.fill_diagonal(degrees, 0.0)
     return degrees
 
@@ -101,24 +108,28 @@ def _footprint_overlap(centres_xy: FloatArray, halves_xy: FloatArray) -> FloatAr
     """Intersection area of the footprints over the smaller one, for every pair."""
     low = centres_xy - halves_xy
     high = centres_xy + halves_xy
-    sides = np.clip(
-        np.minimum(high[None, :, :], high[:, None, :])
-        - np.maximum(low[None, :, :], low[:, None, :]),
-        0.0,
-        None,
-    )
-    area = np.prod(2 * halves_xy, axis=1)
-    smaller = np.minimum(area[None, :], area[:, None])
-    overlap: FloatArray = np.prod(sides, axis=2) / smaller
-    return np.clip(overlap, 0.0, 1.0)
+    area = np.ones((len(centres_xy), len(centres_xy)))
+    for axis in range(2):
+        side = np.minimum(high[None, :, axis], high[:, None, axis])
+        side -= np.maximum(low[None, :, axis], low[:, None, axis])
+        np.maximum(side, 0.0, out=side)
+        area *= side
+    footprints = np.prod(2 * halves_xy, axis=1)
+    area /= np.minimum(footprints[None, :], footprints[:, None])
+    overlap: FloatArray = np.clip(area, 0.0, 1.0)
+    return overlap
 
 
 def spatial_relations(
     positions_in_table_m: npt.ArrayLike, half_sizes_m: npt.ArrayLike, *, yaw_rad: float = 0.0
 ) -> dict[str, FloatArray]:
     """All seven relations for every pair; each converse is computed once and transposed."""
-    right = directional_degrees(positions_in_table_m, "right_of", yaw_rad=yaw_rad)
-    behind = directional_degrees(positions_in_table_m, "behind", yaw_rad=yaw_rad)
+    xy = np.asarray(positions_in_table_m, dtype=float)[:, :2]
+    dx = xy[None, :, 0] - xy[:, None, 0]
+    dy = xy[None, :, 1] - xy[:, None, 1]
+    lengths = np.sqrt(dx * dx + dy * dy)
+    right = _directional(dx, dy, lengths, yaw_rad + _DIRECTIONS["right_of"])
+    behind = _directional(dx, dy, lengths, yaw_rad + _DIRECTIONS["behind"])
     above = above_degrees(positions_in_table_m, half_sizes_m)
     return {
         "right_of": right,
