@@ -41,7 +41,8 @@ from grounding import (
     relation_degrees,
     resolve,
 )
-from grounding.referring import RELATION_PHRASES
+from grounding.editing import STEP_M, with_moved, with_object, without
+from grounding.referring import DEFAULT_SYNONYMS, RELATION_PHRASES
 from reasoner import (
     GeneralisationError,
     Hierarchy,
@@ -401,6 +402,82 @@ class DialogueManager:
             utterance, "locate", f"{phrase.capitalize()} {landmark}: {replies.joined(listed)}."
         )
 
+    # -- the demo table as a simulator ---------------------------------------------------
+    def _editable(self) -> bool:
+        return self.world.frame.source.startswith(("demo", "the demo table"))
+
+    def _not_editable(self, utterance: str) -> Turn:
+        return self._turn(
+            utterance,
+            "edit",
+            "I can only change the demo table; these percepts come from "
+            f"{self.world.frame.source}.",
+        )
+
+    def _on_put(self, utterance: str, request: Request) -> Turn:
+        if not self._editable():
+            return self._not_editable(utterance)
+        word = request.name or ""
+        type_name = DEFAULT_SYNONYMS.get(word.casefold(), word.rstrip("s").capitalize())
+        relation = landmark = None
+        if request.argument and request.landmark:
+            relation = dict(RELATION_PHRASES).get(
+                request.argument.casefold().replace("on top of", "on"), "near"
+            )
+            found = resolve(self.world, request.landmark)
+            if not found.candidates:
+                return self._turn(utterance, "edit", _not_found(request.landmark, found))
+            if found.ambiguous:
+                return self._which(utterance, found)
+            landmark = found.candidates[0][0]
+        frame, new = with_object(self.world.frame, type_name, relation=relation, landmark=landmark)
+        self.set_frame(frame)
+        where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
+        return self._edited(utterance, f"I put a {type_name.lower()} ({new}){where}.")
+
+    def _on_move(self, utterance: str, request: Request) -> Turn:
+        if not self._editable():
+            return self._not_editable(utterance)
+        found = resolve(self.world, request.name or "")
+        if not found.candidates:
+            return self._turn(utterance, "edit", _not_found(request.name or "", found))
+        if found.ambiguous:
+            return self._which(utterance, found)
+        object_id = found.candidates[0][0]
+        direction = {"backwards": "back"}.get(request.argument or "", request.argument or "left")
+        distance = int(request.landmark) / 100 if request.landmark else STEP_M
+        self.set_frame(with_moved(self.world.frame, object_id, direction, distance_m=distance))
+        return self._edited(
+            utterance, f"I moved {object_id} {direction} by {distance * 100:.0f} cm."
+        )
+
+    def _on_remove(self, utterance: str, request: Request) -> Turn:
+        if not self._editable():
+            return self._not_editable(utterance)
+        found = resolve(self.world, request.name or "")
+        if not found.candidates:
+            return self._turn(utterance, "edit", _not_found(request.name or "", found))
+        if found.ambiguous:
+            return self._which(utterance, found)
+        object_id = found.candidates[0][0]
+        self.set_frame(without(self.world.frame, object_id))
+        return self._edited(utterance, f"I took {object_id} away.")
+
+    def _edited(self, utterance: str, done: str) -> Turn:
+        features = replies.features_text(list(self.world.individual.items())) or "no features"
+        return self._turn(
+            utterance,
+            "edit",
+            f"{done} The table now gives {features}.",
+            scene=self.world.individual,
+        )
+
+    def _which(self, utterance: str, found: Resolution) -> Turn:
+        options = replies.alternatives(
+            [f"{i} ({replies.degree_text(d)})" for i, d in found.candidates[:3]]
+        )
+        return self._turn(utterance, "clarify", f"Which one do you mean: {options}?")
+
     def _object(self, object_id: str) -> PerceivedObject:
         return next(o for o in self.world.frame.objects if o.id == object_id)
 
@@ -593,7 +670,8 @@ def _not_found(phrase: str, found: Resolution) -> str:
     if found.unknown_word is not None:
         hint = f" Did you mean {found.suggestion!r}?" if found.suggestion else ""
         return f"I don't know what {found.unknown_word!r} is.{hint}"
-    return f"I see no {phrase.strip()} here."
+    thing = _strip_article(phrase)
+    return f"I see no {thing} here."
 
 
 def _strongest_first(hierarchy: Hierarchy) -> tuple[Subsumption, ...]:

@@ -78,5 +78,6 @@ HELP = """I understand:
   forget NAME / rename NAME to NEW       forget or rename a scene
   undo                                   take back the last change (teach, forget, rename)
   show scene 1 / 2 / 3                   switch the demo table to one of the paper's scenes
+  put a cup right of the book / move the book left / remove the cup   change the demo table
   help / quit                            this text / end the conversation
 I ask when I am not sure what you mean; answer yes or no, or with a name."""

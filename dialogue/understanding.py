@@ -29,6 +29,7 @@ class Request:
     name: str | None = None
     argument: str | None = None
     corrected: str | None = None
+    landmark: str | None = None
 
 
 _PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
@@ -51,6 +52,18 @@ _PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
             r"(?:show|use|switch to|load|go to)(?: me)?(?: the)?(?: demo)?(?: scene| table)?\s*"
             r"(?P<argument>s?\s*[1-3]|one|two|three)",
         ),
+        (
+            "put",
+            r"(?:put|place|add|set)\s+(?:a|an|another|one more)?\s*(?P<name>[a-z]+)"
+            r"(?:\s+(?P<argument>to the right of|right of|to the left of|left of|in front of"
+            r"|behind|on top of|on|near|next to|beside)\s+(?P<landmark>.+))?",
+        ),
+        (
+            "move",
+            r"move\s+(?P<name>.+?)\s+(?P<argument>left|right|forward|back|backwards|closer|away"
+            r"|up|down)(?:\s+by\s+(?P<landmark>\d+)\s*cm)?",
+        ),
+        ("remove", r"(?:remove|take away|take off|delete)\s+(?P<name>.+?)(?: from the table)?"),
         (
             "describe",
             r"(?:what do you see|what can you see|describe (?:the |this )?(?:table|scene)"
@@ -123,7 +136,8 @@ _KEY_WORDS_TEXT = """
     scenes show hierarchy help quit exit bye goodbye forget about rename into call name learn
     remember undo that take back yes yeah why not how similar alike related close are and would
     make missing need become explain the use switch load demo table one two three think can say
-    commands much see describe where left right front behind above below near
+    commands much see describe where left right front behind above below near put place add
+    move remove
 """
 KEYWORDS = frozenset(_KEY_WORDS_TEXT.split())
 TYPO_SCORE = 0.75
@@ -188,10 +202,11 @@ def _matched(utterance: str) -> Request:
         groups = match.groupdict()
         name = clean_name(groups["name"]) if groups.get("name") else None
         argument = groups.get("argument")
-        if argument is not None and intent in ("rename", "similarity", "locate"):
+        if argument is not None and intent in ("rename", "similarity", "locate", "put", "move"):
             argument = clean_name(argument)
         elif argument is not None:
             digits = argument.lower().replace("s", "").strip()
             argument = "S" + _NUMBER_WORDS.get(digits, digits)
-        return Request(intent, name=name, argument=argument)
+        landmark = groups.get("landmark")
+        return Request(intent, name=name, argument=argument, landmark=landmark)
     return Request("unknown")

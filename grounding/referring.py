@@ -146,8 +146,11 @@ def _type_of(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]
     for name in type_names:
         if folded in (name.casefold(), name.casefold() + "s"):
             return name
-    synonym = synonyms.get(folded)
-    return synonym if synonym in type_names else None
+    known = set(synonyms.values())  # types people name even when none is on the table now
+    for name in known:
+        if folded in (name.casefold(), name.casefold() + "s"):
+            return name
+    return synonyms.get(folded)
 
 
 def _suggestion(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]) -> str | None:
