@@ -26,7 +26,14 @@ from dialogue.manager import DialogueManager
 from dialogue.memory import IN_MEMORY, SceneMemory
 from dialogue.script import ScriptResult, play
 from dialogue.turn import Turn
-from grounding import DEFAULT_DEMO_SCENE, Frame, FrameStream, demo_frame, load_frame
+from grounding import (
+    DEFAULT_DEMO_SCENE,
+    DEFAULT_SYNONYMS,
+    Frame,
+    FrameStream,
+    demo_frame,
+    load_frame,
+)
 from reasoner import ScenechatError
 
 USAGE_ERROR = 2
@@ -126,7 +133,12 @@ class _Session:
         )
         for note in self.memory.overridden():
             print(f"scenechat: {note}", file=sys.stderr)
-        self.manager = DialogueManager(self.memory, frame=percepts.frame, feed=percepts.feed)
+        self.manager = DialogueManager(
+            self.memory,
+            frame=percepts.frame,
+            feed=percepts.feed,
+            synonyms={**DEFAULT_SYNONYMS, **_synonyms(options.synonyms)},
+        )
         self.recorder = _recorder(options)
         if self.recorder is not None:
             self.manager.observe(self.recorder)
@@ -193,6 +205,25 @@ class _Percepts:
     def __exit__(self, *_: object) -> None:
         if self.stream is not None:
             self.stream.close()
+
+
+def _synonyms(option: str | None) -> dict[str, str]:
+    """Words for types from a JSON file such as {"mug": "Cup", "tome": "Book"}."""
+    if option is None:
+        return {}
+    path = Path(option)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise DialogueError(f"synonyms {path}: cannot be read as JSON ({error})") from None
+    if not isinstance(data, dict) or not all(
+        isinstance(k, str) and isinstance(v, str) and v[:1].isupper() and v.isalnum()
+        for k, v in data.items()
+    ):
+        raise DialogueError(
+            f'synonyms {path}: expected an object of words to type names, such as {{"mug": "Cup"}}'
+        )
+    return {k.casefold(): v for k, v in data.items()}
 
 
 def _report_percepts(message: str) -> None:
@@ -270,6 +301,9 @@ def _parser() -> argparse.ArgumentParser:
         "--threshold", type=_unit_interval, metavar="THETA", help="theta, default 0.97"
     )
     shared.add_argument("--json", action="store_true", help="print one JSON object per turn")
+    shared.add_argument(
+        "--synonyms", metavar="PATH", help='words for types, as JSON: {"mug": "Cup"}'
+    )
     shared.add_argument(
         "--arrows-above",
         type=_degree,

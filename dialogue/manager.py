@@ -13,7 +13,7 @@ import re
 import sys
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -70,8 +70,11 @@ class DialogueManager:
         *,
         frame: Frame | None = None,
         feed: Callable[[], Frame | None] | None = None,
+        synonyms: Mapping[str, str] = DEFAULT_SYNONYMS,
     ) -> None:
-        """`feed`, when given, is asked before every turn for newer percepts (a stream)."""
+        """`feed`, when given, is asked before every turn for newer percepts (a stream);
+        `synonyms` maps the words people say to type names (mug -> Cup)."""
+        self.synonyms = dict(synonyms)
         self.memory = memory
         self.world: GroundedScene = ground(frame if frame is not None else demo_frame())
         self._feed = feed
@@ -355,7 +358,7 @@ class DialogueManager:
 
     def _on_locate(self, utterance: str, request: Request) -> Turn:
         phrase = request.name or ""
-        found = resolve(self.world, phrase)
+        found = resolve(self.world, phrase, synonyms=self.synonyms)
         if not found.candidates:
             return self._turn(utterance, "locate", _not_found(phrase, found))
         if found.ambiguous:
@@ -418,13 +421,13 @@ class DialogueManager:
         if not self._editable():
             return self._not_editable(utterance)
         word = request.name or ""
-        type_name = DEFAULT_SYNONYMS.get(word.casefold(), word.rstrip("s").capitalize())
+        type_name = self.synonyms.get(word.casefold(), word.rstrip("s").capitalize())
         relation = landmark = None
         if request.argument and request.landmark:
             relation = dict(RELATION_PHRASES).get(
                 request.argument.casefold().replace("on top of", "on"), "near"
             )
-            found = resolve(self.world, request.landmark)
+            found = resolve(self.world, request.landmark, synonyms=self.synonyms)
             if not found.candidates:
                 return self._turn(utterance, "edit", _not_found(request.landmark, found))
             if found.ambiguous:
@@ -438,7 +441,7 @@ class DialogueManager:
     def _on_move(self, utterance: str, request: Request) -> Turn:
         if not self._editable():
             return self._not_editable(utterance)
-        found = resolve(self.world, request.name or "")
+        found = resolve(self.world, request.name or "", synonyms=self.synonyms)
         if not found.candidates:
             return self._turn(utterance, "edit", _not_found(request.name or "", found))
         if found.ambiguous:
@@ -454,7 +457,7 @@ class DialogueManager:
     def _on_remove(self, utterance: str, request: Request) -> Turn:
         if not self._editable():
             return self._not_editable(utterance)
-        found = resolve(self.world, request.name or "")
+        found = resolve(self.world, request.name or "", synonyms=self.synonyms)
         if not found.candidates:
             return self._turn(utterance, "edit", _not_found(request.name or "", found))
         if found.ambiguous:

@@ -217,3 +217,22 @@ def test_bad_command_lines_get_one_message_and_status_two(
     assert result.returncode == 2
     assert fragment in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_synonyms_from_a_file_name_types_for_this_robot(tmp_path: Path) -> None:
+    words = tmp_path / "words.json"
+    words.write_text('{"tome": "Book", "beaker": "Cup"}')
+    result = scenechat(
+        "--memory",
+        ":memory:",
+        "--no-record",
+        "--synonyms",
+        str(words),
+        stdin="show scene 2\nwhere is the tome left of the beaker?\n",
+    )
+    assert result.returncode == 0
+    assert "B (0.50): C is right of B (0.50)" in result.stdout
+    words.write_text('{"tome": 3}')
+    bad = scenechat("--memory", ":memory:", "--no-record", "--synonyms", str(words), stdin="")
+    assert bad.returncode == 2
+    assert "expected an object of words to type names" in bad.stderr
