@@ -37,14 +37,15 @@ class GroundedScene:
     frame: Frame
     type_names: tuple[str, ...]
     relation_words: tuple[str, ...]
-    relation_degrees: FloatArray
+    relation_degrees: tuple[FloatArray, ...]
+    """One (reference, target) matrix per relation word (a converse may be a transposed view)."""
     individual: SceneIndividual
 
     def relations(self) -> list[RelationDegree]:
         """Every relation with degree > 0, in relation-word then object order."""
         ids = self.frame.object_ids()
         return [
-            RelationDegree(word, ids[r], ids[t], float(self.relation_degrees[k, r, t]))
+            RelationDegree(word, ids[r], ids[t], float(self.relation_degrees[k][r, t]))
             for k, word in enumerate(self.relation_words)
             for r, t in zip(*np.nonzero(self.relation_degrees[k]), strict=True)
         ]
@@ -71,21 +72,21 @@ def ground(frame: Frame) -> GroundedScene:
 
 def _given_relations(
     ids: tuple[str, ...], relations: tuple[GivenRelation, ...]
-) -> tuple[tuple[str, ...], FloatArray]:
+) -> tuple[tuple[str, ...], tuple[FloatArray, ...]]:
     words = tuple(w for w in RELATION_LABELS if any(r.relation == w for r in relations))
     index = {object_id: i for i, object_id in enumerate(ids)}
     degrees = np.zeros((len(words), len(index), len(index)))
     for relation in relations:
         k = words.index(relation.relation)
         degrees[k, index[relation.reference], index[relation.target]] = relation.degree
-    return words, degrees
+    return words, tuple(degrees)
 
 
-def _geometric_relations(frame: Frame) -> tuple[tuple[str, ...], FloatArray]:
+def _geometric_relations(frame: Frame) -> tuple[tuple[str, ...], tuple[FloatArray, ...]]:
     n = len(frame.objects)
     if n == 0:
-        return GEOMETRIC_RELATIONS, np.zeros((len(GEOMETRIC_RELATIONS), 0, 0))
+        return GEOMETRIC_RELATIONS, tuple(np.zeros((0, 0)) for _ in GEOMETRIC_RELATIONS)
     positions = np.array([o.position_in_table_m for o in frame.objects], dtype=float)
     halves = np.array([o.size_m for o in frame.objects], dtype=float) / 2.0
     relations = spatial_relations(positions, halves, yaw_rad=frame.observer_yaw_rad)
-    return GEOMETRIC_RELATIONS, np.stack([relations[word] for word in GEOMETRIC_RELATIONS])
+    return GEOMETRIC_RELATIONS, tuple(relations[word] for word in GEOMETRIC_RELATIONS)

@@ -124,13 +124,17 @@ def spatial_relations(
     positions_in_table_m: npt.ArrayLike, half_sizes_m: npt.ArrayLike, *, yaw_rad: float = 0.0
 ) -> dict[str, FloatArray]:
     """All seven relations for every pair; each converse is computed once and transposed."""
-    xy = np.asarray(positions_in_table_m, dtype=float)[:, :2]
-    dx = xy[None, :, 0] - xy[:, None, 0]
-    dy = xy[None, :, 1] - xy[:, None, 1]
+    centres = np.asarray(positions_in_table_m, dtype=float)
+    halves = np.asarray(half_sizes_m, dtype=float)
+    dx = centres[None, :, 0] - centres[:, None, 0]
+    dy = centres[None, :, 1] - centres[:, None, 1]
     lengths = np.sqrt(dx * dx + dy * dy)
-    right = _directional(dx, dy, lengths, yaw_rad + _DIRECTIONS["right_of"])
-    behind = _directional(dx, dy, lengths, yaw_rad + _DIRECTIONS["behind"])
-    above = above_degrees(positions_in_table_m, half_sizes_m)
+    inverse = 1.0 / np.where(lengths > COINCIDENT_M, lengths, np.inf)  # 0 where coincident
+    ux, uy = dx * inverse, dy * inverse
+    cos_yaw, sin_yaw = np.cos(yaw_rad), np.sin(yaw_rad)
+    right = _from_cosines(ux * cos_yaw + uy * sin_yaw)
+    behind = _from_cosines(uy * cos_yaw - ux * sin_yaw)
+    above = above_degrees(centres, halves)
     return {
         "right_of": right,
         "left_of": right.T,
@@ -138,5 +142,25 @@ def spatial_relations(
         "behind": behind,
         "above": above,
         "below": above.T,
-        "near": near_degrees(positions_in_table_m, half_sizes_m),
+        "near": _near_where_close(centres, halves, dx, dy),
     }
+
+
+def _from_cosines(cosines: FloatArray) -> FloatArray:
+    degrees: FloatArray = 1.0 - (2.0 / np.pi) * np.arccos(np.clip(cosines, 0.0, 1.0))
+    degrees[degrees < ROUNDING_FLOOR] = 0.0
+    return degrees
+
+
+def _near_where_close(
+    centres: FloatArray, halves: FloatArray, dx: FloatArray, dy: FloatArray
+) -> FloatArray:
+    """near_degrees, evaluated only for pairs whose centres are close enough to be near."""
+    reach = NEAR_FAR_M + 2.0 * halves[:, :2].max(axis=0)
+    r, t = np.nonzero((np.abs(dx) < reach[0]) & (np.abs(dy) < reach[1]))
+    gaps = np.maximum(np.abs(centres[t] - centres[r]) - (halves[t] + halves[r]), 0.0)
+    distance = np.sqrt(np.einsum("pk,pk->p", gaps, gaps))
+    degrees = np.zeros(dx.shape)
+    degrees[r, t] = np.clip((NEAR_FAR_M - distance) / (NEAR_FAR_M - NEAR_TOUCH_M), 0.0, 1.0)
+    np.fill_diagonal(degrees, 0.0)
+    return degrees

@@ -20,30 +20,37 @@ from reasoner.individual import SceneIndividual, feature_name
 FloatArray = npt.NDArray[np.float64]
 
 
-def sigma_counts(type_degrees: npt.ArrayLike, relation_degrees: npt.ArrayLike) -> FloatArray:
+def sigma_counts(
+    type_degrees: npt.ArrayLike, relation_degrees: npt.ArrayLike | Sequence[FloatArray]
+) -> FloatArray:
     """Counts e[type, relation] from memberships and relation degrees.
 
     `type_degrees` is (objects, types); `relation_degrees` is (relations, references, targets),
-    so `relation_degrees[k, r, t]` is "t stands in relation k to r". Returns (types, relations).
-    Only targets of a type (degree > 0) can contribute to its counts, so each type looks at
-    its own targets alone: the work is (relations x objects x targets of the type).
+    or a sequence of (references, targets) matrices (views such as a converse's transpose are
+    read in place, not copied), so `relation_degrees[k][r, t]` is "t stands in relation k to r".
+    Returns (types, relations). Only targets of a type (degree > 0) can contribute to its
+    counts, so each type looks at its own targets alone: the work is (relations x objects x
+    targets of the type).
     """
     types = np.asarray(type_degrees, dtype=float)
-    relations = np.array(relation_degrees, dtype=float)
+    matrices = (
+        list(relation_degrees)
+        if isinstance(relation_degrees, list | tuple)
+        else list(np.asarray(relation_degrees, dtype=float))
+    )
     n_objects = types.shape[0]
     n_types = types.shape[1] if types.ndim == 2 else 0
-    counts = np.zeros((n_types, relations.shape[0]))
-    if n_objects < 2 or n_types == 0 or relations.shape[0] == 0:
+    counts = np.zeros((n_types, len(matrices)))
+    if n_objects < 2 or n_types == 0 or not matrices:
         return counts
-    diagonal = np.arange(n_objects)
-    relations[:, diagonal, diagonal] = 0.0  # t != r: a zero never wins a max over [0, 1]
     for j in range(n_types):
         targets = np.flatnonzero(types[:, j] > 0.0)
         if targets.size == 0:
             continue
-        # (relations, references, targets of type j) -> best target per reference
-        best = np.minimum(relations[:, :, targets], types[targets, j]).max(axis=2)
-        counts[j] = [math.fsum(row) for row in best]
+        for k, matrix in enumerate(matrices):
+            pairs = np.minimum(np.asarray(matrix, dtype=float)[:, targets], types[targets, j])
+            pairs[targets, np.arange(targets.size)] = 0.0  # t != r
+            counts[j, k] = math.fsum(pairs.max(axis=1))
     return counts
 
 

@@ -177,3 +177,16 @@ def test_explicit_relations_are_used_exactly_as_given() -> None:
         source="t",
     )
     assert dict(ground(frame).individual) == {"hasBookRight": 0.8}
+
+
+@given(boxes, yaws)
+def test_the_fast_all_pairs_path_equals_each_relation_computed_alone(
+    data: tuple[np.ndarray, np.ndarray], yaw: float
+) -> None:
+    centres, halves = data
+    together = spatial_relations(centres, halves, yaw_rad=yaw)
+    np.testing.assert_allclose(together["near"], near_degrees(centres, halves), atol=1e-12)
+    np.testing.assert_allclose(together["above"], above_degrees(centres, halves), atol=1e-12)
+    for word in ("right_of", "left_of", "behind", "in_front_of"):
+        alone = directional_degrees(centres, word, yaw_rad=yaw)
+        np.testing.assert_allclose(together[word], alone, atol=1e-9, err_msg=word)
