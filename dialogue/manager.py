@@ -356,17 +356,20 @@ class DialogueManager:
             )
         return self._turn(utterance, "describe", reply, scene=self.world.individual)
 
-    def _on_locate(self, utterance: str, request: Request) -> Turn:
-        phrase = request.name or ""
+    def _referred(self, utterance: str, intent: str, phrase: str) -> tuple[str, float] | Turn:
+        """The object a phrase refers to with its degree, or the turn that asks or says why not."""
         found = resolve(self.world, phrase, synonyms=self.synonyms)
         if not found.candidates:
-            return self._turn(utterance, "locate", _not_found(phrase, found))
+            return self._turn(utterance, intent, _not_found(phrase, found))
         if found.ambiguous:
-            options = replies.alternatives(
-                [f"{i} ({replies.degree_text(d)})" for i, d in found.candidates[:3]]
-            )
-            return self._turn(utterance, "clarify", f"Which one do you mean: {options}?")
-        landmark, degree = found.candidates[0]
+            return self._which(utterance, found)
+        return found.candidates[0]
+
+    def _on_locate(self, utterance: str, request: Request) -> Turn:
+        referred = self._referred(utterance, "locate", request.name or "")
+        if isinstance(referred, Turn):
+            return referred
+        landmark, degree = referred
         if request.argument:
             return self._related_to(utterance, request.argument, landmark)
         own = [r for r in self.world.relations() if landmark in (r.reference, r.target)]
@@ -427,12 +430,10 @@ class DialogueManager:
             relation = dict(RELATION_PHRASES).get(
                 request.argument.casefold().replace("on top of", "on"), "near"
             )
-            found = resolve(self.world, request.landmark, synonyms=self.synonyms)
-            if not found.candidates:
-                return self._turn(utterance, "edit", _not_found(request.landmark, found))
-            if found.ambiguous:
-                return self._which(utterance, found)
-            landmark = found.candidates[0][0]
+            referred = self._referred(utterance, "edit", request.landmark)
+            if isinstance(referred, Turn):
+                return referred
+            landmark = referred[0]
         frame, new = with_object(self.world.frame, type_name, relation=relation, landmark=landmark)
         self.set_frame(frame)
         where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
@@ -441,12 +442,10 @@ class DialogueManager:
     def _on_move(self, utterance: str, request: Request) -> Turn:
         if not self._editable():
             return self._not_editable(utterance)
-        found = resolve(self.world, request.name or "", synonyms=self.synonyms)
-        if not found.candidates:
-            return self._turn(utterance, "edit", _not_found(request.name or "", found))
-        if found.ambiguous:
-            return self._which(utterance, found)
-        object_id = found.candidates[0][0]
+        referred = self._referred(utterance, "edit", request.name or "")
+        if isinstance(referred, Turn):
+            return referred
+        object_id = referred[0]
         direction = {"backwards": "back"}.get(request.argument or "", request.argument or "left")
         distance = int(request.landmark) / 100 if request.landmark else STEP_M
         self.set_frame(with_moved(self.world.frame, object_id, direction, distance_m=distance))
@@ -457,12 +456,10 @@ class DialogueManager:
     def _on_remove(self, utterance: str, request: Request) -> Turn:
         if not self._editable():
             return self._not_editable(utterance)
-        found = resolve(self.world, request.name or "", synonyms=self.synonyms)
-        if not found.candidates:
-            return self._turn(utterance, "edit", _not_found(request.name or "", found))
-        if found.ambiguous:
-            return self._which(utterance, found)
-        object_id = found.candidates[0][0]
+        referred = self._referred(utterance, "edit", request.name or "")
+        if isinstance(referred, Turn):
+            return referred
+        object_id = referred[0]
         self.set_frame(without(self.world.frame, object_id))
         return self._edited(utterance, f"I took {object_id} away.")
 
