@@ -398,11 +398,21 @@ class SceneMemory:
     def _refresh_if_stale(self) -> bool:
         if self._db.execute("PRAGMA data_version").fetchone()[0] == self._data_version:
             return False
+        if self._db.in_transaction:
+            self._reload()
+        else:  # one read transaction, so every table is read at the same moment
+            self._db.execute("BEGIN")
+            try:
+                self._reload()
+            finally:
+                self._db.execute("COMMIT")
+        return True
+
+    def _reload(self) -> None:
         self._ids, self._rows, self._spelling = {}, {}, {}
         self._pairs = None
         self._load()
         self._changed()
-        return True
 
     # -- the in-memory view ----------------------------------------------------------------
     def _admit(

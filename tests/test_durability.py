@@ -97,6 +97,7 @@ def test_two_processes_teaching_one_memory_lose_nothing(tmp_path: Path) -> None:
     assert first.returncode == 0, err_a
     assert second.returncode == 0, err_b
     said = set(learned_names(out_a)) | set(learned_names(out_b))
+    assert [line for line in (out_a + out_b).splitlines() if '"intent": "error"' in line] == []
     assert len(said) == 2 * SCENES
     memory = assert_memory_is_whole(memory_path)
     assert set(memory.names()) == said
