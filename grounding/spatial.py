@@ -128,13 +128,16 @@ def spatial_relations(
     halves = np.asarray(half_sizes_m, dtype=float)
     dx = centres[None, :, 0] - centres[:, None, 0]
     dy = centres[None, :, 1] - centres[:, None, 1]
-    lengths = np.sqrt(dx * dx + dy * dy)
-    inverse = 1.0 / np.where(lengths > COINCIDENT_M, lengths, np.inf)  # 0 where coincident
+    inverse = np.sqrt(dx * dx + dy * dy)
+    inverse[inverse <= COINCIDENT_M] = np.inf  # no direction where objects coincide
+    np.divide(1.0, inverse, out=inverse)
     ux, uy = dx * inverse, dy * inverse
-    cos_yaw, sin_yaw = np.cos(yaw_rad), np.sin(yaw_rad)
-    right = _from_cosines(ux * cos_yaw + uy * sin_yaw)
-    behind = _from_cosines(uy * cos_yaw - ux * sin_yaw)
-    above = above_degrees(centres, halves)
+    if yaw_rad != 0.0:
+        cos_yaw, sin_yaw = np.cos(yaw_rad), np.sin(yaw_rad)
+        ux, uy = ux * cos_yaw + uy * sin_yaw, uy * cos_yaw - ux * sin_yaw
+    right = _from_cosines(ux)
+    behind = _from_cosines(uy)
+    near, above = _close_pairs(centres, halves, dx, dy)
     return {
         "right_of": right,
         "left_of": right.T,
@@ -142,25 +145,45 @@ def spatial_relations(
         "behind": behind,
         "above": above,
         "below": above.T,
-        "near": _near_where_close(centres, halves, dx, dy),
+        "near": near,
     }
 
 
 def _from_cosines(cosines: FloatArray) -> FloatArray:
-    degrees: FloatArray = 1.0 - (2.0 / np.pi) * np.arccos(np.clip(cosines, 0.0, 1.0))
-    degrees[degrees < ROUNDING_FLOOR] = 0.0
+    """1 - 2 theta / pi from cos(theta), in place (the argument is used up)."""
+    degrees = np.clip(cosines, 0.0, 1.0, out=cosines)
+    np.arccos(degrees, out=degrees)
+    degrees *= -2.0 / np.pi
+    degrees += 1.0
+    np.putmask(degrees, degrees < ROUNDING_FLOOR, 0.0)
     return degrees
 
 
-def _near_where_close(
+def _close_pairs(
     centres: FloatArray, halves: FloatArray, dx: FloatArray, dy: FloatArray
-) -> FloatArray:
-    """near_degrees, evaluated only for pairs whose centres are close enough to be near."""
+) -> tuple[FloatArray, FloatArray]:
+    """near and above, evaluated only for the pairs whose centres are close enough.
+
+    Both vanish beyond a reach that one cheap test per pair rules out (the gap along an axis is
+    at least the centres' distance less twice the largest half extent), so the exact formulas of
+    near_degrees and above_degrees run on the few pairs left.
+    """
+    n = len(centres)
     reach = NEAR_FAR_M + 2.0 * halves[:, :2].max(axis=0)
     r, t = np.nonzero((np.abs(dx) < reach[0]) & (np.abs(dy) < reach[1]))
-    gaps = np.maximum(np.abs(centres[t] - centres[r]) - (halves[t] + halves[r]), 0.0)
+    offsets = np.abs(centres[t] - centres[r])
+    extents = halves[t] + halves[r]
+    gaps = np.maximum(offsets - extents, 0.0)
+    near = np.zeros((n, n))
     distance = np.sqrt(np.einsum("pk,pk->p", gaps, gaps))
-    degrees = np.zeros(dx.shape)
-    degrees[r, t] = np.clip((NEAR_FAR_M - distance) / (NEAR_FAR_M - NEAR_TOUCH_M), 0.0, 1.0)
-    np.fill_diagonal(degrees, 0.0)
-    return degrees
+    near[r, t] = np.clip((NEAR_FAR_M - distance) / (NEAR_FAR_M - NEAR_TOUCH_M), 0.0, 1.0)
+    sides = np.clip(extents[:, :2] - offsets[:, :2], 0.0, None)  # footprint overlap per axis
+    sides = np.minimum(sides, 2 * np.minimum(halves[t, :2], halves[r, :2]))
+    smaller = np.minimum(np.prod(2 * halves[t, :2], axis=1), np.prod(2 * halves[r, :2], axis=1))
+    overlap = np.clip(np.prod(sides, axis=1) / smaller, 0.0, 1.0)
+    rise = (centres[t, 2] - centres[r, 2]) / (halves[r, 2] + halves[t, 2])
+    above = np.zeros((n, n))
+    above[r, t] = overlap * np.clip(rise, 0.0, 1.0)
+    np.fill_diagonal(near, 0.0)
+    np.fill_diagonal(above, 0.0)
+    return near, above

@@ -190,3 +190,13 @@ def test_the_fast_all_pairs_path_equals_each_relation_computed_alone(
     for word in ("right_of", "left_of", "behind", "in_front_of"):
         alone = directional_degrees(centres, word, yaw_rad=yaw)
         np.testing.assert_allclose(together[word], alone, atol=1e-9, err_msg=word)
+
+
+def test_a_large_frame_finds_exactly_the_close_pairs_a_full_scan_finds() -> None:
+    rng = np.random.default_rng(3)
+    centres = rng.uniform(-1.0, 1.0, size=(400, 3))
+    halves = rng.uniform(0.01, 0.15, size=(400, 3))
+    together = spatial_relations(centres, halves)  # the pruned path, on many pairs
+    np.testing.assert_allclose(together["near"], near_degrees(centres, halves), atol=1e-12)
+    np.testing.assert_allclose(together["above"], above_degrees(centres, halves), atol=1e-12)
+    assert np.count_nonzero(together["near"]) > 100
