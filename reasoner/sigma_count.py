@@ -48,7 +48,8 @@ def sigma_counts(
         if targets.size == 0:
             continue
         for k, matrix in enumerate(matrices):
-            pairs = np.minimum(np.asarray(matrix, dtype=float)[:, targets], types[targets, j])
+            pairs = np.asarray(matrix, dtype=float)[:, targets]  # a copy: safe to change
+            np.minimum(pairs, types[targets, j], out=pairs)
             pairs[targets, np.arange(targets.size)] = 0.0  # t != r
             counts[j, k] = math.fsum(pairs.max(axis=1))
     return counts
