@@ -170,20 +170,23 @@ def _close_pairs(
     """
     n = len(centres)
     reach = NEAR_FAR_M + 2.0 * halves[:, :2].max(axis=0)
-    r, t = np.nonzero((np.abs(dx) < reach[0]) & (np.abs(dy) < reach[1]))
+    close = np.abs(dx) < reach[0]
+    close &= np.abs(dy) < reach[1]
+    r, t = np.nonzero(np.triu(close, k=1))  # each unordered pair once: both are symmetric
     offsets = np.abs(centres[t] - centres[r])
     extents = halves[t] + halves[r]
     gaps = np.maximum(offsets - extents, 0.0)
-    near = np.zeros((n, n))
     distance = np.sqrt(np.einsum("pk,pk->p", gaps, gaps))
-    near[r, t] = np.clip((NEAR_FAR_M - distance) / (NEAR_FAR_M - NEAR_TOUCH_M), 0.0, 1.0)
+    near_pairs = np.clip((NEAR_FAR_M - distance) / (NEAR_FAR_M - NEAR_TOUCH_M), 0.0, 1.0)
     sides = np.clip(extents[:, :2] - offsets[:, :2], 0.0, None)  # footprint overlap per axis
     sides = np.minimum(sides, 2 * np.minimum(halves[t, :2], halves[r, :2]))
     smaller = np.minimum(np.prod(2 * halves[t, :2], axis=1), np.prod(2 * halves[r, :2], axis=1))
     overlap = np.clip(np.prod(sides, axis=1) / smaller, 0.0, 1.0)
     rise = (centres[t, 2] - centres[r, 2]) / (halves[r, 2] + halves[t, 2])
+    near = np.zeros((n, n))
+    near[r, t] = near_pairs
+    near[t, r] = near_pairs
     above = np.zeros((n, n))
-    above[r, t] = overlap * np.clip(rise, 0.0, 1.0)
-    np.fill_diagonal(near, 0.0)
-    np.fill_diagonal(above, 0.0)
+    above[r, t] = overlap * np.clip(rise, 0.0, 1.0)  # t above r
+    above[t, r] = overlap * np.clip(-rise, 0.0, 1.0)  # r above t
     return near, above
