@@ -17,6 +17,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
+import numpy.typing as npt
 
 from dialogue import replies
 from dialogue.errors import SceneNameError, UnknownSceneError
@@ -44,6 +45,7 @@ from grounding import (
 from grounding.editing import STEP_M, with_moved, with_object, without
 from grounding.referring import DEFAULT_SYNONYMS, RELATION_PHRASES
 from reasoner import (
+    ClassTable,
     GeneralisationError,
     Hierarchy,
     ScenechatError,
@@ -53,6 +55,7 @@ from reasoner import (
 )
 
 Observer = Callable[[TurnEvent], None]
+FloatArray = npt.NDArray[np.float64]
 CONFIRM_WHEN_GUESSED = frozenset({"teach", "forget", "rename", "undo", "yes", "no", "quit"})
 """Intents that change memory or end the chat: never acted on from a typo-corrected guess."""
 LIST_NAMES = 20
@@ -84,6 +87,7 @@ class DialogueManager:
         self._pending: Pending | None = None  # a question the robot asked, awaiting an answer
         self._explained: str | None = None  # the scene "why?" refers to
         self._notified_version = -1  # observers are first told everything
+        self._recognised: tuple[ClassTable, GroundedScene, FloatArray] | None = None
 
     # -- front-end API -------------------------------------------------------------------
     def observe(self, observer: Observer) -> None:
@@ -591,15 +595,27 @@ class DialogueManager:
         except UnknownSceneError:
             return None
 
+    def _recognition(self) -> tuple[ClassTable, FloatArray]:
+        """The current scene's degree in every row of the class table, computed once.
+
+        World and table are immutable values replaced on every change, so the same pair (by
+        identity) always has the same degrees: a turn that recognises, explains and then
+        notifies its observers recognises only once.
+        """
+        table, world = self.memory.table, self.world
+        cached = self._recognised
+        if cached is None or cached[0] is not table or cached[1] is not world:
+            cached = (table, world, recognition_degrees(table, world.individual))
+            self._recognised = cached
+        return table, cached[2]
+
     def _degrees(self) -> dict[str, float]:
         """The current scene's degree in every learned class, 0 included."""
-        table = self.memory.table
-        degrees = recognition_degrees(table, self.world.individual)
+        table, degrees = self._recognition()
         return {table.name(int(r)): float(degrees[r]) for r in table.live_rows()}
 
     def _matches(self) -> list[Match]:
-        table = self.memory.table
-        degrees = recognition_degrees(table, self.world.individual)
+        table, degrees = self._recognition()
         return [Match(name, degree) for name, degree in ranked(table, degrees)]
 
     def _turn(
