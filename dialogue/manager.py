@@ -443,13 +443,17 @@ class DialogueManager:
         where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
         return self._edited(utterance, f"I put a {type_name.lower()} ({new}){where}.")
 
-    def _on_move(self, utterance: str, request: Request) -> Turn:
+    def _edit_target(self, utterance: str, phrase: str) -> str | Turn:
+        """The demo-table object a move or removal is about, or the turn that says why not."""
         if not self._editable():
             return self._not_editable(utterance)
-        referred = self._referred(utterance, "edit", request.name or "")
-        if isinstance(referred, Turn):
-            return referred
-        object_id = referred[0]
+        referred = self._referred(utterance, "edit", phrase)
+        return referred if isinstance(referred, Turn) else referred[0]
+
+    def _on_move(self, utterance: str, request: Request) -> Turn:
+        object_id = self._edit_target(utterance, request.name or "")
+        if isinstance(object_id, Turn):
+            return object_id
         direction = {"backwards": "back"}.get(request.argument or "", request.argument or "left")
         distance = int(request.landmark) / 100 if request.landmark else STEP_M
         self.set_frame(with_moved(self.world.frame, object_id, direction, distance_m=distance))
@@ -458,12 +462,9 @@ class DialogueManager:
         )
 
     def _on_remove(self, utterance: str, request: Request) -> Turn:
-        if not self._editable():
-            return self._not_editable(utterance)
-        referred = self._referred(utterance, "edit", request.name or "")
-        if isinstance(referred, Turn):
-            return referred
-        object_id = referred[0]
+        object_id = self._edit_target(utterance, request.name or "")
+        if isinstance(object_id, Turn):
+            return object_id
         self.set_frame(without(self.world.frame, object_id))
         return self._edited(utterance, f"I took {object_id} away.")
 
