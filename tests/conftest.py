@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -22,6 +24,47 @@ def private_home(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     return home
 
 
-def scenechat_command() -> list[str]:
-    """The installed console script's module, run with this interpreter."""
-    return [sys.executable, "-m", "dialogue.cli"]
+SCENECHAT = Path(sys.executable).with_name("scenechat")
+"""The installed console script, beside this interpreter."""
+
+
+def scenechat(
+    *args: str, stdin: str = "", cwd: Path | None = None
+) -> subprocess.CompletedProcess[str]:
+    """Run the command line to its end, as a user would, with `stdin` as its input."""
+    return subprocess.run(
+        [str(SCENECHAT), *args],
+        input=stdin,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=cwd,
+        check=False,
+    )
+
+
+def start_scenechat(*args: str) -> subprocess.Popen[str]:
+    """Start the command line with pipes, to talk to it while it runs."""
+    return subprocess.Popen(
+        [str(SCENECHAT), *args],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def say(process: subprocess.Popen[str], text: str) -> None:
+    assert process.stdin is not None
+    process.stdin.write(text)
+    process.stdin.flush()
+
+
+def read_until(process: subprocess.Popen[str], text: str, *, timeout_s: float = 60.0) -> str:
+    """What the process printed, line by line, until `text` (or the time runs out)."""
+    assert process.stdout is not None
+    deadline = time.monotonic() + timeout_s
+    seen = ""
+    while text not in seen and time.monotonic() < deadline:
+        seen += process.stdout.readline()
+    return seen

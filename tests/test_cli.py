@@ -4,32 +4,14 @@ from __future__ import annotations
 
 import hashlib
 import json
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-from tests.conftest import EXAMPLES
+from tests.conftest import EXAMPLES, scenechat
 
 REQUIRED_KEYS = {"turn", "user", "intent", "reply", "ms"}
-
-
-def scenechat(
-    *args: str, stdin: str = "", cwd: Path | None = None
-) -> subprocess.CompletedProcess[str]:
-    script = Path(sys.executable).with_name("scenechat")
-    command = [str(script)] if script.exists() else [sys.executable, "-m", "dialogue.cli"]
-    return subprocess.run(
-        [*command, *args],
-        input=stdin,
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=cwd,
-        check=False,
-    )
 
 
 def turns(stdout: str) -> list[dict[str, Any]]:
@@ -100,16 +82,18 @@ def test_the_printed_individuals_give_the_printed_hierarchy() -> None:
     )
 
 
+@pytest.fixture
+def memory(tmp_path: Path) -> Path:
+    """A memory file that already holds the paper's three scenes."""
+    path = tmp_path / "memory.sqlite"
+    result = scenechat("run", str(EXAMPLES / "paper.txt"), "--memory", str(path), "--no-record")
+    assert result.returncode == 0
+    return path
+
+
 def test_a_malformed_percepts_file_is_one_message_and_the_memory_is_unchanged(
-    tmp_path: Path,
+    tmp_path: Path, memory: Path
 ) -> None:
-    memory = tmp_path / "memory.sqlite"
-    assert (
-        scenechat(
-            "run", str(EXAMPLES / "paper.txt"), "--memory", str(memory), "--no-record"
-        ).returncode
-        == 0
-    )
     before = digest(memory)
     bad = tmp_path / "bad.json"
     bad.write_text('{"objects": [{"id": "B", "types": {"Book": 1.5}}], "relations": []}')
@@ -124,14 +108,9 @@ def test_a_malformed_percepts_file_is_one_message_and_the_memory_is_unchanged(
     assert digest(memory) == before
 
 
-def test_a_failing_directive_is_an_error_turn_and_the_script_goes_on(tmp_path: Path) -> None:
-    memory = tmp_path / "memory.sqlite"
-    assert (
-        scenechat(
-            "run", str(EXAMPLES / "paper.txt"), "--memory", str(memory), "--no-record"
-        ).returncode
-        == 0
-    )
+def test_a_failing_directive_is_an_error_turn_and_the_script_goes_on(
+    tmp_path: Path, memory: Path
+) -> None:
     before = digest(memory)
     script = tmp_path / "bad.txt"
     script.write_text(

@@ -5,13 +5,12 @@ from __future__ import annotations
 import os
 import random
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 from dialogue import SceneMemory
 from reasoner import ClassTable, hierarchy_of
+from tests.conftest import start_scenechat
 
 SCENES = 40
 
@@ -23,13 +22,6 @@ def teaching_script(path: Path, prefix: str, *, count: int = SCENES) -> Path:
         lines += [f"show scene {k % 3 + 1}", f"this is {prefix} {k}"]
     path.write_text("\n".join(lines) + "\n")
     return path
-
-
-def scenechat_process(*args: str) -> subprocess.Popen[str]:
-    script = Path(sys.executable).with_name("scenechat")
-    return subprocess.Popen(
-        [str(script), *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-    )
 
 
 def learned_names(stdout: str) -> list[str]:
@@ -60,7 +52,7 @@ def test_killing_the_process_at_random_moments_loses_no_learned_scene(tmp_path: 
     rng = random.Random(7)
     said: set[str] = set()
     for _ in range(6):
-        process = scenechat_process(
+        process = start_scenechat(
             "run", str(script), "--memory", str(memory_path), "--no-record", "--json"
         )
         time.sleep(rng.uniform(0.3, 1.2))
@@ -76,7 +68,7 @@ def test_killing_the_process_at_random_moments_loses_no_learned_scene(tmp_path: 
 def test_two_processes_teaching_one_memory_lose_nothing(tmp_path: Path) -> None:
     memory_path = tmp_path / "memory.sqlite"
     SceneMemory.open(memory_path).close()
-    first = scenechat_process(
+    first = start_scenechat(
         "run",
         str(teaching_script(tmp_path / "a.txt", "a")),
         "--memory",
@@ -84,7 +76,7 @@ def test_two_processes_teaching_one_memory_lose_nothing(tmp_path: Path) -> None:
         "--no-record",
         "--json",
     )
-    second = scenechat_process(
+    second = start_scenechat(
         "run",
         str(teaching_script(tmp_path / "b.txt", "b")),
         "--memory",

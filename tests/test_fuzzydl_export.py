@@ -13,7 +13,7 @@ import pytest
 from dialogue import IN_MEMORY, SceneMemory
 from dialogue.fuzzydl_export import example_name, scene_identifiers, write_knowledge_base
 from reasoner import ClassTable, SceneIndividual, recognition_degrees
-from tests.test_cli import scenechat
+from tests.conftest import scenechat
 
 CONFIG = """[DEFAULT]
 debugPrint = False

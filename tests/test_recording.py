@@ -16,8 +16,7 @@ from rerun.chunk import RrdReader
 
 from dialogue import IN_MEMORY, DialogueManager, SceneMemory
 from grounding import demo_frame
-from tests.conftest import EXAMPLES
-from tests.test_cli import scenechat
+from tests.conftest import EXAMPLES, read_until, say, scenechat, start_scenechat
 from viz import paths
 from viz.reading import entity_rows, transcript
 from viz.recorder import open_recorder
@@ -129,22 +128,9 @@ def test_an_unwritable_recording_warns_once_and_the_conversation_goes_on(tmp_pat
 @pytest.mark.filterwarnings("ignore:RRD file has no footer")  # what a killed session leaves
 def test_a_killed_session_leaves_every_finished_turn_readable(tmp_path: Path) -> None:
     path = tmp_path / "killed.rrd"
-    script = Path(sys.executable).with_name("scenechat")
-    process = subprocess.Popen(
-        [str(script), "--memory", ":memory:", "--record", str(path)],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    assert process.stdin is not None
-    assert process.stdout is not None
-    process.stdin.write("this is a desk\nwhat is this?\n")
-    process.stdin.flush()
-    deadline = time.monotonic() + 60
-    seen = ""
-    while "This is desk" not in seen and time.monotonic() < deadline:
-        seen += process.stdout.readline()
+    process = start_scenechat("--memory", ":memory:", "--record", str(path))
+    say(process, "this is a desk\nwhat is this?\n")
+    read_until(process, "This is desk")
     os.kill(process.pid, signal.SIGKILL)
     process.wait()
     texts = [text for _, _, text in transcript(path)]

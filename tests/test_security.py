@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import os
 import re
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pytest
+
+from tests.conftest import read_until, say, start_scenechat
 
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("reasoner", "grounding", "dialogue", "viz")
@@ -46,24 +45,15 @@ def listening_sockets(pid: int) -> list[str]:
 
 
 def test_a_recorded_chat_opens_no_listening_socket(tmp_path: Path) -> None:
-    script = Path(sys.executable).with_name("scenechat")
-    process = subprocess.Popen(
-        [str(script), "--memory", str(tmp_path / "m.sqlite"), "--record", str(tmp_path / "s.rrd")],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
+    process = start_scenechat(
+        "--memory", str(tmp_path / "m.sqlite"), "--record", str(tmp_path / "s.rrd")
     )
     assert process.stdin is not None
-    assert process.stdout is not None
     try:
-        process.stdin.write("this is a desk\n")
-        process.stdin.flush()
-        deadline = time.monotonic() + 60
-        seen = ""
-        while "I learned" not in seen and time.monotonic() < deadline:
-            seen += process.stdout.readline()
-        assert "I learned" in seen  # rerun is loaded and recording by now
+        say(process, "this is a desk\n")
+        assert "I learned" in read_until(
+            process, "I learned"
+        )  # rerun is loaded and recording by now
         assert listening_sockets(process.pid) == []
     finally:
         process.stdin.close()

@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import json
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
 
-from tests.test_cli import scenechat
+from tests.conftest import SCENECHAT, read_until, say, scenechat, start_scenechat
 
 TWO_BOOKS = {
     "objects": [
@@ -29,25 +28,17 @@ BOOK_AND_CUP = {
 def test_a_followed_file_gives_the_newest_frame_at_each_turn(tmp_path: Path) -> None:
     stream = tmp_path / "percepts.jsonl"
     stream.write_text(json.dumps(TWO_BOOKS) + "\n")
-    script = Path(sys.executable).with_name("scenechat")
-    process = subprocess.Popen(
-        [str(script), "--percepts", str(stream), "--memory", ":memory:", "--no-record", "--json"],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
+    process = start_scenechat(
+        "--percepts", str(stream), "--memory", ":memory:", "--no-record", "--json"
     )
     assert process.stdin is not None
-    assert process.stdout is not None
-    process.stdin.write("this is a shelf\n")
-    process.stdin.flush()
-    first = json.loads(process.stdout.readline())
+    say(process, "this is a shelf\n")
+    first = json.loads(read_until(process, "\n"))
     with stream.open("a") as appending:  # the perception pipeline sees something new
         appending.write(json.dumps(BOOK_AND_CUP) + "\n")
     time.sleep(0.5)
-    process.stdin.write("what is this?\n")
-    process.stdin.flush()
-    second = json.loads(process.stdout.readline())
+    say(process, "what is this?\n")
+    second = json.loads(read_until(process, "\n"))
     process.stdin.close()
     assert process.wait(timeout=30) == 0
     # 10 cm boxes 30 cm apart: near to (0.30 - 0.20) / 0.25 = 0.4 (see grounding/spatial.py)
@@ -85,7 +76,7 @@ def test_a_stream_with_no_valid_frame_yet_is_an_empty_table(tmp_path: Path) -> N
 
 def test_chat_with_frames_on_standard_input_needs_a_terminal() -> None:
     result = subprocess.run(
-        [str(Path(sys.executable).with_name("scenechat")), "--percepts", "-", "--no-record"],
+        [str(SCENECHAT), "--percepts", "-", "--no-record"],
         input="",
         capture_output=True,
         text=True,
