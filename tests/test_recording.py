@@ -16,7 +16,14 @@ from rerun.chunk import RrdReader
 
 from dialogue import IN_MEMORY, DialogueManager, SceneMemory
 from grounding import demo_frame
-from tests.conftest import EXAMPLES, read_until, say, scenechat, start_scenechat
+from tests.conftest import (
+    EXAMPLES,
+    SCENECHAT,
+    read_until,
+    say,
+    scenechat,
+    start_scenechat,
+)
 from viz import paths
 from viz.reading import entity_rows, transcript
 from viz.recorder import open_recorder
@@ -294,26 +301,28 @@ def listening_addresses(port: int) -> set[str]:
     return found
 
 
+def wait_for_listening(port: int, *, until: bool, timeout_s: float = 30.0) -> None:
+    """Wait until something listens on `port` (until=True) or nothing does (until=False)."""
+    deadline = time.monotonic() + timeout_s
+    while bool(listening_addresses(port)) != until and time.monotonic() < deadline:
+        time.sleep(0.2)
+
+
 def test_review_web_serves_the_viewer_on_loopback_only(paper_recording: Path) -> None:
     port = free_port()
-    script = Path(sys.executable).with_name("scenechat")
     process = subprocess.Popen(
-        [str(script), "review", str(paper_recording), "--web", "--port", str(port)],
+        [str(SCENECHAT), "review", str(paper_recording), "--web", "--port", str(port)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
     try:
-        deadline = time.monotonic() + 30
-        while not listening_addresses(port) and time.monotonic() < deadline:
-            time.sleep(0.2)
+        wait_for_listening(port, until=True)
         assert listening_addresses(port) == {"127.0.0.1"}
         assert listening_addresses(port + 1) == {"127.0.0.1"}
     finally:
         process.terminate()
         process.wait(timeout=30)
-    deadline = time.monotonic() + 10
-    while listening_addresses(port) and time.monotonic() < deadline:
-        time.sleep(0.2)
+    wait_for_listening(port, until=False)
     assert listening_addresses(port) == set()  # the viewer stopped with scenechat
 
 
@@ -326,9 +335,7 @@ def test_chat_connect_streams_to_a_running_viewer_server() -> None:
         stderr=subprocess.DEVNULL,
     )
     try:
-        deadline = time.monotonic() + 30
-        while not listening_addresses(port) and time.monotonic() < deadline:
-            time.sleep(0.2)
+        wait_for_listening(port, until=True)
         result = scenechat(
             "chat",
             "--memory",
