@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -18,6 +19,13 @@ import numpy.typing as npt
 from reasoner.individual import SceneIndividual, feature_name
 
 FloatArray = npt.NDArray[np.float64]
+
+
+SCRATCH_ELEMENTS = 1 << 17
+"""How many degrees (1 MiB) one batch of types gathers at a time: small tables share one numpy
+pass across all their types, large ones stay in cache one type at a time."""
+
+IntArray = npt.NDArray[np.intp]
 
 
 def sigma_counts(
@@ -43,16 +51,70 @@ def sigma_counts(
     counts = np.zeros((n_types, len(matrices)))
     if n_objects < 2 or n_types == 0 or not matrices:
         return counts
-    for j in range(n_types):
-        targets = np.flatnonzero(types[:, j] > 0.0)
-        if targets.size == 0:
-            continue
-        for k, matrix in enumerate(matrices):
-            pairs = np.asarray(matrix, dtype=float)[:, targets]  # a copy: safe to change
-            np.minimum(pairs, types[targets, j], out=pairs)
-            pairs[targets, np.arange(targets.size)] = 0.0  # t != r
-            counts[j, k] = math.fsum(pairs.max(axis=1))
+    batches = _batches(types, max_rows=max(1, SCRATCH_ELEMENTS // n_objects))
+    if not batches:
+        return counts  # no object has any type
+    scratch = np.empty((max(b.targets.size for b in batches), n_objects))  # reused, no faults
+    for k, matrix in enumerate(matrices):
+        by_target = _target_major(matrix)
+        for batch in batches:
+            pairs = scratch[: batch.targets.size]  # [(type, target), reference]
+            np.take(by_target, batch.targets, axis=0, out=pairs, mode="clip")  # valid: no check
+            np.minimum(pairs, batch.degrees, out=pairs)
+            pairs[batch.own_reference] = 0.0  # t != r
+            maxima = (
+                pairs.max(axis=0, keepdims=True)  # reduceat is far slower on one large block
+                if len(batch.types) == 1
+                else np.maximum.reduceat(pairs, batch.starts, axis=0)
+            )
+            for j, row in zip(batch.types, maxima.tolist(), strict=True):
+                counts[j, k] = math.fsum(row)
     return counts
+
+
+@dataclass(frozen=True, slots=True)
+class _Batch:
+    """Consecutive types whose targets are gathered together, one row per (type, target)."""
+
+    types: list[int]
+    targets: IntArray
+    degrees: FloatArray
+    """The target's degree of its type, as a column."""
+    starts: IntArray
+    """Where each type's rows begin."""
+    own_reference: tuple[IntArray, IntArray]
+    """(row, column) of each target's own reference column: t != r."""
+
+
+def _batches(types: FloatArray, *, max_rows: int) -> list[_Batch]:
+    type_of_row, targets = np.nonzero(types.T > 0.0)  # grouped by type
+    present, starts = np.unique(type_of_row, return_index=True)
+    ends = [*starts[1:].tolist(), targets.size]
+    batches: list[_Batch] = []
+    first = 0
+    for i in range(len(present)):
+        last_row = i + 1 == len(present) or ends[i + 1] - int(starts[first]) > max_rows
+        if last_row:
+            rows = slice(int(starts[first]), ends[i])
+            batch_targets = targets[rows]
+            batches.append(
+                _Batch(
+                    types=present[first : i + 1].tolist(),
+                    targets=batch_targets,
+                    degrees=types[batch_targets, type_of_row[rows], None],
+                    starts=starts[first : i + 1] - starts[first],
+                    own_reference=(np.arange(batch_targets.size), batch_targets),
+                )
+            )
+            first = i + 1
+    return batches
+
+
+def _target_major(matrix: npt.ArrayLike) -> FloatArray:
+    """The [target, reference] transpose, contiguous: a type's targets are then whole rows, which
+    numpy gathers several times faster than scattered columns (one copy here if need be)."""
+    transposed = np.asarray(matrix, dtype=float).T
+    return transposed if transposed.flags.c_contiguous else np.ascontiguousarray(transposed)
 
 
 def scene_individual(

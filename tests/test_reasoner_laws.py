@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from unittest.mock import patch
 
 import numpy as np
 import pytest
@@ -18,6 +19,7 @@ from reasoner import (
     hierarchy_of,
     learn_class,
     recognition_degrees,
+    sigma_count,
     sigma_counts,
     subsumption_degree,
 )
@@ -215,3 +217,29 @@ def test_sigma_counts_equal_equation_two_written_as_loops(
     types, relations = data
     expected = equation_two_by_hand(types, relations)
     np.testing.assert_allclose(sigma_counts(types, relations), expected, atol=1e-12)
+
+
+typed_scenes = st.integers(min_value=1, max_value=8).flatmap(
+    lambda n: st.tuples(
+        st.lists(st.lists(sst.degrees, min_size=4, max_size=4), min_size=n, max_size=n),
+        st.lists(
+            st.lists(st.lists(sst.degrees, min_size=n, max_size=n), min_size=n, max_size=n),
+            min_size=1,
+            max_size=2,
+        ),
+    )
+)
+
+
+@pytest.mark.parametrize("scratch_elements", [1, 5, 1 << 17])
+@given(typed_scenes)
+def test_sigma_counts_do_not_depend_on_how_types_are_batched_or_matrices_laid_out(
+    scratch_elements: int, data: tuple[list[list[float]], list[list[list[float]]]]
+) -> None:
+    types, relations = data
+    expected = equation_two_by_hand(types, relations)
+    # the same values stored target-major (as the transpose of a contiguous [target, reference])
+    target_major = [np.ascontiguousarray(np.array(r).T).T for r in relations]
+    with patch.object(sigma_count, "SCRATCH_ELEMENTS", scratch_elements):
+        np.testing.assert_allclose(sigma_counts(types, relations), expected, atol=1e-12)
+        np.testing.assert_allclose(sigma_counts(types, target_major), expected, atol=1e-12)

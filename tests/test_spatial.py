@@ -200,3 +200,14 @@ def test_a_large_frame_finds_exactly_the_close_pairs_a_full_scan_finds() -> None
     np.testing.assert_allclose(together["near"], near_degrees(centres, halves), atol=1e-12)
     np.testing.assert_allclose(together["above"], above_degrees(centres, halves), atol=1e-12)
     assert np.count_nonzero(together["near"]) > 100
+
+
+@pytest.mark.parametrize("x_m", [1e17, -1e300])
+def test_objects_far_from_the_origin_still_stack_and_touch(x_m: float) -> None:
+    # there x + 0.4 m rounds back to x: the close-pair search must still pair equal x
+    centres = np.array([[x_m, 0.0, 0.0], [x_m, 0.0, 0.1], [0.0, 0.0, 0.0]])
+    halves = np.full((3, 3), 0.05)
+    relations = spatial_relations(centres, halves)
+    assert relations["above"][0, 1] == 1.0
+    assert relations["near"][0, 1] == 1.0
+    assert relations["near"][0, 2] == 0.0
