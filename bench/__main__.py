@@ -38,6 +38,7 @@ def main() -> int:
     if "m1" in groups:
         sizes = [10, 100] if options.quick else [10, 100, 1000]
         report["m1"] = m1.run(sizes, [1, 3, 7])
+        report["geometry"] = m1.run_geometry([10, 100] if options.quick else [10, 100, 1000, 3000])
     if "reference" in groups:
         from bench import reference  # noqa: PLC0415 - needs the optional fuzzy-dl-owl2
 

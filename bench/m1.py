@@ -1,4 +1,4 @@
-"""M1 (sigma counts) and grounding against the number of objects and relation kinds.
+"""M1 (sigma counts) and grounding from geometry, against objects and relation kinds.
 
 "numpy pass" reads the relation data once (the max over targets of every relation matrix): no
 implementation of equation (2) can do less than look at every relation degree.
@@ -13,6 +13,8 @@ import numpy as np
 
 from bench.timing import median_ms, print_table
 from grounding import ground, parse_frame
+from grounding.spatial import spatial_relations
+from grounding.vocabulary import GEOMETRIC_RELATIONS
 from reasoner import sigma_counts
 
 TYPES = 10
@@ -66,23 +68,57 @@ def run(sizes: list[int], relation_kinds: list[int]) -> list[dict[str, Any]]:
                     "ratio": m1 / baseline,
                 }
             )
-        frame = geometry_frame(objects, seed=objects)
-        results.append(
-            {
-                "objects": objects,
-                "relations": "geometry",
-                "m1_ms": median_ms(partial(ground, frame), repeats=5),
-                "numpy_pass_ms": None,
-                "ratio": None,
-            }
-        )
     print_table(
-        "M1 (equation 2) against objects and relation kinds (median ms); 'geometry' = relations"
-        " from positions plus M1",
+        "M1 (equation 2) on dense random relations, against objects and relation kinds (median ms)",
         ["objects", "relations", "M1", "numpy pass", "ratio"],
         [
-            [r["objects"], r["relations"], r["m1_ms"], r["numpy_pass_ms"] or "", r["ratio"] or ""]
+            [r["objects"], r["relations"], r["m1_ms"], r["numpy_pass_ms"], r["ratio"]]
             for r in results
         ],
     )
     return results
+
+
+TARGETS_MS = {100: 5.0, 1000: 100.0}
+"""The grounding issue's figures: relations and M1 for a frame of this many objects."""
+
+
+def run_geometry(sizes: list[int]) -> list[dict[str, Any]]:
+    """Grounding frames from their boxes: the seven relations for every pair, then M1."""
+    results: list[dict[str, Any]] = []
+    for objects in sizes:
+        frame = geometry_frame(objects, seed=objects)
+        ground(geometry_frame(10, seed=0))  # warm numpy's code paths, as a running chat has
+        repeats = 20 if objects <= 100 else 7 if objects <= 1000 else 3
+        positions, halves, type_degrees = _arrays(frame)
+        relations = spatial_relations(positions, halves)
+        matrices = [relations[word] for word in GEOMETRIC_RELATIONS]
+        results.append(
+            {
+                "objects": objects,
+                "relations_ms": median_ms(
+                    partial(spatial_relations, positions, halves), repeats=repeats
+                ),
+                "m1_ms": median_ms(partial(sigma_counts, type_degrees, matrices), repeats=repeats),
+                "ground_ms": median_ms(partial(ground, frame), repeats=repeats),
+                "target_ms": TARGETS_MS.get(objects),
+            }
+        )
+    print_table(
+        "Grounding a frame from its boxes (median ms): relations = all seven for every pair,"
+        " ground = relations + M1 + the scene individual",
+        ["objects", "relations", "M1", "ground", "target"],
+        [
+            [r["objects"], r["relations_ms"], r["m1_ms"], r["ground_ms"], r["target_ms"] or ""]
+            for r in results
+        ],
+    )
+    return results
+
+
+def _arrays(frame: Any) -> tuple[Any, Any, Any]:
+    positions = np.array([o.position_in_table_m for o in frame.objects])
+    halves = np.array([o.size_m for o in frame.objects]) / 2.0
+    names = sorted({name for o in frame.objects for name, _ in o.types})
+    type_degrees = np.array([[o.type_degree(name) for name in names] for o in frame.objects])
+    return positions, halves, type_degrees
