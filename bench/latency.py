@@ -2,9 +2,11 @@
 
 A memory of 1,000 typical scenes (bench/workload.py) plus the paper's three, then the tour's
 kinds of utterance against it, many times over: recognise, similarity, explain, what is missing,
-relations, list, teach, widen, rename, forget, undo, help, typos. Target: every turn within
-100 ms. Also the time from starting `scenechat` to its first prompt (target 1.5 s), in a new
-process with the recording on, as a person starts it.
+relations, list, describe, locate, teach, widen, rename, forget, undo, help, typos. Target:
+every turn within 100 ms. Then the table turns (describe, locate) on a frame of 1,000 objects
+grounded from geometry, where each relation has a million degrees to choose from. Also the
+time from starting `scenechat` to its first prompt (target 1.5 s), in a new process with the
+recording on, as a person starts it.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from bench import workload
+from bench.m1 import geometry_frame
 from bench.timing import percentile, print_table
 from dialogue import IN_MEMORY, DialogueManager, SceneMemory
 from grounding import demo_frame
@@ -33,7 +36,19 @@ UTTERANCES = (
     "how alike are Scene2 and Scene3?",
     "whta is this",
     "what do you know?",
+    "what do you see?",
+    "where is the book?",
+    "what is left of D?",
+    "what is near the books?",
     "help",
+)
+CROWDED_OBJECTS = 1000
+TABLE_UTTERANCES = (
+    "what do you see?",
+    "where is o5?",
+    "what is left of o5?",
+    "what is near the type3s?",
+    "where is the type3 near o9?",
 )
 TARGET_MS = 100.0
 FIRST_PROMPT_TARGET_S = 1.5
@@ -71,6 +86,7 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
         for intent, ms in sorted(by_intent.items())
     ]
     worst = max(max(ms) for ms in by_intent.values())
+    crowded = _crowded_table()
     first_prompt = _first_prompt_s()
     turns = sum(len(v) for v in by_intent.values())
     print_table(
@@ -82,15 +98,38 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
         f"  slowest turn {worst:.2f} ms (target {TARGET_MS:.0f} ms); first prompt after "
         f"{first_prompt:.2f} s (target {FIRST_PROMPT_TARGET_S} s)"
     )
+    print_table(
+        f"Table turns on {CROWDED_OBJECTS} objects from geometry (ms as each turn reports)",
+        ["utterance", "intent", "median", "max"],
+        [[u, r["intent"], r["median_ms"], r["max_ms"]] for u, r in crowded.items()],
+    )
+    worst = max(worst, *(r["max_ms"] for r in crowded.values()))
     return {
         "scenes": len(memory),
         "by_intent": {
             r[0]: {"turns": r[1], "median_ms": r[2], "p95_ms": r[3], "max_ms": r[4]} for r in rows
         },
+        "crowded_table": crowded,
         "slowest_turn_ms": worst,
         "first_prompt_s": first_prompt,
         "targets_met": worst <= TARGET_MS and first_prompt <= FIRST_PROMPT_TARGET_S,
     }
+
+
+def _crowded_table() -> dict[str, dict[str, Any]]:
+    manager = DialogueManager(
+        SceneMemory.open(IN_MEMORY), frame=geometry_frame(CROWDED_OBJECTS, seed=CROWDED_OBJECTS)
+    )
+    results = {}
+    for utterance in TABLE_UTTERANCES:
+        turns = [manager.handle(utterance) for _ in range(5)]
+        ms = [t.ms for t in turns]
+        results[utterance] = {
+            "intent": turns[0].intent,
+            "median_ms": statistics.median(ms),
+            "max_ms": max(ms),
+        }
+    return results
 
 
 def _first_prompt_s() -> float:

@@ -20,6 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from dialogue import replies
+from dialogue.choice import Choice
 from dialogue.errors import SceneNameError, UnknownSceneError
 from dialogue.explanations import explanation, what_is_missing
 from dialogue.memory import SceneMemory
@@ -36,10 +37,12 @@ from grounding import (
     Frame,
     GroundedScene,
     PerceivedObject,
+    Related,
     Resolution,
     demo_frame,
     ground,
-    relation_degrees,
+    placement,
+    related_to,
     resolve,
 )
 from grounding.editing import STEP_M, with_moved, with_object, without
@@ -85,6 +88,8 @@ class DialogueManager:
         self.finished = False
         self._observers: list[Observer] = []
         self._pending: Pending | None = None  # a question the robot asked, awaiting an answer
+        self._choice: Choice | None = None  # "which one do you mean?", awaiting an answer
+        self._chosen: tuple[str, str] | None = None  # (phrase, object id) while it is re-answered
         self._explained: str | None = None  # the scene "why?" refers to
         self._notified_version = -1  # observers are first told everything
         self._recognised: tuple[ClassTable, GroundedScene, FloatArray] | None = None
@@ -135,6 +140,9 @@ class DialogueManager:
             )
         request = understand(utterance)
         pending, self._pending = self._pending, None
+        choice, self._choice = self._choice, None
+        if choice is not None and (answered := self._chose(utterance, request, choice)):
+            return answered
         if pending is not None and request.intent in ("yes", "no"):
             return self._settle(utterance, pending, accept=request.intent == "yes")
         if pending is not None and pending.kind == "name" and request.intent == "unknown":
@@ -228,10 +236,29 @@ class DialogueManager:
         )
         return self._turn(utterance, "clarify", reply, scene=individual)
 
+    def _chose(self, utterance: str, request: Request, choice: Choice) -> Turn | None:
+        """The original question answered about the object picked, or None: a new utterance."""
+        if request.intent == "no":
+            return self._turn(utterance, "clarify", "All right.")
+        fitting = choice.fitting(utterance, world=self.world, synonyms=self.synonyms)
+        if not fitting:
+            return None
+        if len(fitting) > 1:
+            self._choice = replace(choice, offered=fitting)
+            reply = f"That fits {replies.joined(list(fitting))} alike: which one?"
+            return self._turn(utterance, "clarify", reply)
+        self._chosen = (choice.phrase, fitting[0])
+        try:
+            return replace(self._answer(choice.utterance), user=utterance)
+        finally:
+            self._chosen = None
+
     def _settle(self, utterance: str, pending: Pending, *, accept: bool) -> Turn:
         name, example = pending.name, pending.example
         if pending.kind == "utterance":
-            return self._answer(name) if accept else self._turn(utterance, "clarify", "All right.")
+            if not accept:
+                return self._turn(utterance, "clarify", "All right.")
+            return replace(self._answer(name), user=utterance)
         if pending.kind == "forget":
             return (
                 self._on_forget(utterance, Request("forget", name=name))
@@ -351,7 +378,7 @@ class DialogueManager:
         things = [f"{o.id} ({_typed(*o.likeliest_type())})" for o in objects[:DESCRIBE_OBJECTS]]
         if len(objects) > DESCRIBE_OBJECTS:
             things.append(f"{len(objects) - DESCRIBE_OBJECTS} more")
-        relations = sorted(self.world.relations(), key=lambda r: -r.degree)[:DESCRIBE_RELATIONS]
+        relations = self.world.statements(limit=DESCRIBE_RELATIONS)
         plural = "s" if len(objects) != 1 else ""
         reply = f"I see {len(objects)} object{plural}: {replies.joined(things)}."
         if relations:
@@ -363,54 +390,88 @@ class DialogueManager:
     def _referred(self, utterance: str, intent: str, phrase: str) -> tuple[str, float] | Turn:
         """The object a phrase refers to with its degree, or the turn that asks or says why not."""
         found = resolve(self.world, phrase, synonyms=self.synonyms)
+        if self._chosen is not None and self._chosen[0] == phrase:
+            chosen = [c for c in found.candidates if c[0] == self._chosen[1]]
+            if chosen:
+                return chosen[0]
         if not found.candidates:
-            return self._turn(utterance, intent, _not_found(phrase, found))
+            return self._not_found(utterance, intent, phrase, found)
         if found.ambiguous:
-            return self._which(utterance, found)
+            return self._which(utterance, phrase, found)
         return found.candidates[0]
 
+    def _not_found(self, utterance: str, intent: str, phrase: str, found: Resolution) -> Turn:
+        if found.unknown_word is None:
+            return self._turn(utterance, intent, f"I see no {_strip_article(phrase)} here.")
+        reply = f"I don't know what {found.unknown_word!r} is."
+        if found.suggestion is not None:
+            said = re.sub(
+                rf"\b{re.escape(found.unknown_word)}\b",
+                found.suggestion.lower(),
+                utterance,
+                count=1,
+                flags=re.IGNORECASE,
+            )
+            self._pending = Pending("utterance", said, self.world.individual)
+            reply += f" Did you mean {found.suggestion!r}? (yes/no)"
+        return self._turn(utterance, intent, reply)
+
     def _on_locate(self, utterance: str, request: Request) -> Turn:
-        referred = self._referred(utterance, "locate", request.name or "")
+        phrase = request.name or ""
+        if request.argument:
+            found = resolve(self.world, phrase, synonyms=self.synonyms)
+            if found.plural and found.candidates:  # "what is near the books?": any of them
+                return self._related_to(utterance, request.argument, found.candidates, phrase)
+        referred = self._referred(utterance, "locate", phrase)
         if isinstance(referred, Turn):
             return referred
         landmark, degree = referred
         if request.argument:
-            return self._related_to(utterance, request.argument, landmark)
-        own = [r for r in self.world.relations() if landmark in (r.reference, r.target)]
-        own.sort(key=lambda r: -r.degree)
-        if not own:
-            return self._turn(
-                utterance, "locate", f"{landmark} is on the table, apart from the rest."
-            )
+            return self._related_to(utterance, request.argument, (referred,), landmark)
+        where = placement(self.world, landmark)
+        type_name, type_degree = self._object(landmark).likeliest_type()
+        fits = ""
+        if degree < type_degree and _shown_apart(degree, type_degree):  # the landmark fits less
+            fits = f"; {phrase.strip(' ?.!')!r} to {replies.degree_text(degree)}"
+        named = f"{landmark} ({_typed(type_name, type_degree)}{fits})"
+        if not where:
+            reply = f"{named} is on the table, apart from the rest."
+            return self._turn(utterance, "locate", reply)
         said = [
-            _relation_text(r.target, r.relation, r.reference, r.degree)
-            for r in own[:DESCRIBE_RELATIONS]
+            f"{r.relation.replace('_', ' ')} {r.reference} ({replies.degree_text(r.degree)})"
+            for r in where[:DESCRIBE_RELATIONS]
         ]
-        reply = f"{landmark} ({replies.degree_text(degree)}): " + "; ".join(said) + "."
-        return self._turn(utterance, "locate", reply)
+        if len(where) > DESCRIBE_RELATIONS:
+            said.append(f"{len(where) - DESCRIBE_RELATIONS} more")
+        return self._turn(utterance, "locate", f"{named} is {replies.joined(said)}.")
 
-    def _related_to(self, utterance: str, relation_words: str, landmark: str) -> Turn:
+    def _related_to(
+        self,
+        utterance: str,
+        relation_words: str,
+        landmarks: tuple[tuple[str, float], ...],
+        said: str,
+    ) -> Turn:
         relation = dict(RELATION_PHRASES).get(relation_words.casefold(), "near")
-        index = {o.id: i for i, o in enumerate(self.world.frame.objects)}
-        degrees = relation_degrees(self.world, relation)[index[landmark]]
-        found = sorted(
-            (
-                (o.id, float(degrees[i]))
-                for o, i in zip(self.world.frame.objects, range(len(index)), strict=True)
-                if degrees[i] > 0
-            ),
-            key=lambda c: -c[1],
-        )
+        found = related_to(self.world, relation, landmarks)
         phrase = relation.replace("_", " ")
+        many = len(landmarks) > 1
+        place = f"{said} ({_listed([i for i, _ in landmarks])})" if many else said
         if not found:
-            return self._turn(utterance, "locate", f"Nothing is {phrase} {landmark}.")
+            return self._turn(utterance, "locate", f"Nothing is {phrase} {place}.")
         listed = [
-            f"{i} at {replies.degree_text(d)} ({_typed(*self._object(i).likeliest_type())})"
-            for i, d in found
+            self._related_text(r, f"; {phrase} {r.landmark}" if many else "")
+            for r in found[:DESCRIBE_RELATIONS]
         ]
+        if len(found) > DESCRIBE_RELATIONS:
+            listed.append(f"{len(found) - DESCRIBE_RELATIONS} more")
         return self._turn(
-            utterance, "locate", f"{phrase.capitalize()} {landmark}: {replies.joined(listed)}."
+            utterance, "locate", f"{phrase.capitalize()} {place}: {replies.joined(listed)}."
         )
+
+    def _related_text(self, related: Related, landmark: str) -> str:
+        typed = _typed(*self._object(related.object_id).likeliest_type())
+        return f"{related.object_id} at {replies.degree_text(related.degree)} ({typed}{landmark})"
 
     # -- the demo table as a simulator ---------------------------------------------------
     def _editable(self) -> bool:
@@ -477,10 +538,10 @@ class DialogueManager:
             scene=self.world.individual,
         )
 
-    def _which(self, utterance: str, found: Resolution) -> Turn:
-        options = replies.alternatives(
-            [f"{i} ({replies.degree_text(d)})" for i, d in found.candidates[:3]]
-        )
+    def _which(self, utterance: str, phrase: str, found: Resolution) -> Turn:
+        offered = found.candidates[:3]
+        self._choice = Choice(utterance, phrase, tuple(i for i, _ in offered))
+        options = replies.alternatives([f"{i} ({replies.degree_text(d)})" for i, d in offered])
         return self._turn(utterance, "clarify", f"Which one do you mean: {options}?")
 
     def _object(self, object_id: str) -> PerceivedObject:
@@ -672,6 +733,18 @@ DESCRIBE_OBJECTS = 12
 DESCRIBE_RELATIONS = 8
 
 
+def _shown_apart(first: float, second: float) -> bool:
+    return replies.degree_text(first) != replies.degree_text(second)
+
+
+def _listed(ids: list[str]) -> str:
+    """`B and D`, or `B, D, E and 97 more` for a crowded table."""
+    if len(ids) <= DESCRIBE_OBJECTS:
+        return replies.joined(ids)
+    shown = DESCRIBE_OBJECTS - 1
+    return replies.joined([*ids[:shown], f"{len(ids) - shown} more"])
+
+
 def _typed(type_name: str, degree: float) -> str:
     """`a book, 0.80`."""
     article = "an" if type_name[:1].lower() in "aeiou" else "a"
@@ -681,14 +754,6 @@ def _typed(type_name: str, degree: float) -> str:
 def _relation_text(target: str, relation: str, reference: str, degree: float) -> str:
     """`D is right of B (0.90)`."""
     return f"{target} is {relation.replace('_', ' ')} {reference} ({replies.degree_text(degree)})"
-
-
-def _not_found(phrase: str, found: Resolution) -> str:
-    if found.unknown_word is not None:
-        hint = f" Did you mean {found.suggestion!r}?" if found.suggestion else ""
-        return f"I don't know what {found.unknown_word!r} is.{hint}"
-    thing = _strip_article(phrase)
-    return f"I see no {thing} here."
 
 
 def _strongest_first(hierarchy: Hierarchy) -> tuple[Subsumption, ...]:

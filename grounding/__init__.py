@@ -15,7 +15,15 @@ from grounding.frame import (
     parse_frame,
     parse_frame_text,
 )
-from grounding.referring import DEFAULT_SYNONYMS, Resolution, relation_degrees, resolve
+from grounding.referring import (
+    DEFAULT_SYNONYMS,
+    Related,
+    Resolution,
+    placement,
+    related_to,
+    relation_degrees,
+    resolve,
+)
 from grounding.scene import GroundedScene, RelationDegree, ground
 from grounding.spatial import directional_degrees
 from grounding.stream import FrameStream
@@ -36,6 +44,7 @@ __all__ = [
     "GroundedScene",
     "GroundingError",
     "PerceivedObject",
+    "Related",
     "RelationDegree",
     "Resolution",
     "demo_frame",
@@ -44,6 +53,8 @@ __all__ = [
     "load_frame",
     "parse_frame",
     "parse_frame_text",
+    "placement",
+    "related_to",
     "relation_degrees",
     "resolve",
 ]

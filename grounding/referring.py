@@ -13,14 +13,14 @@ one is meant; a word that is no known type gets a "did you mean" from the type n
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
-from grounding.scene import GroundedScene
-from grounding.vocabulary import CONVERSES
+from grounding.scene import GroundedScene, RelationDegree
+from grounding.vocabulary import CONVERSES, RELATION_LABELS
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -52,8 +52,21 @@ RELATION_PHRASES: tuple[tuple[str, str], ...] = (
 )
 CLOSE_DEGREES = 0.1
 """Two candidates closer than this are both named, and the robot asks."""
+SUGGEST_MAX_EDITS = 1
+"""A word one edit (a transposition included: "cpu") from a type name gets a "did you mean"."""
+SUGGEST_MIN_SCORE = 70
+"""Or one that rapidfuzz's WRatio scores at least this against it ("notebok")."""
 
 _ARTICLES = re.compile(r"^(?:the|a|an|that|this)\s+", re.IGNORECASE)
+
+
+@dataclass(frozen=True, slots=True)
+class Related:
+    """`object_id` stands in the relation to `landmark` to `degree` (landmark degree included)."""
+
+    object_id: str
+    degree: float
+    landmark: str
 
 
 @dataclass(frozen=True)
@@ -64,6 +77,8 @@ class Resolution:
     unknown_word: str | None = None
     suggestion: str | None = None
     types: tuple[str, ...] = field(default=())
+    plural: bool = False
+    """Said as a plural ("the books"): all the candidates are meant, not one of them."""
 
     @property
     def ambiguous(self) -> bool:
@@ -82,6 +97,20 @@ def relation_degrees(world: GroundedScene, word: str) -> FloatArray:
     elif (converse := CONVERSES.get(word)) in world.relation_words:
         degrees = world.relation_degrees[world.relation_words.index(str(converse))].T
     return degrees
+
+
+def placement(world: GroundedScene, object_id: str) -> list[RelationDegree]:
+    """Where an object is: every "x is R of l" with x the object, strongest first (a relation
+    given only as its converse included), from one column of each relation's matrix."""
+    ids = world.frame.object_ids()
+    x = ids.index(object_id)
+    found = [
+        RelationDegree(word, ids[int(landmark)], object_id, float(column[landmark]))
+        for word in RELATION_LABELS
+        for column in [relation_degrees(world, word)[:, x]]
+        for landmark in np.flatnonzero(column)
+    ]
+    return sorted(found, key=lambda r: -r.degree)
 
 
 def split_relation(phrase: str) -> tuple[str, str, str] | None:
@@ -106,21 +135,39 @@ def resolve(
     landmarks = _simple(world, landmark_phrase, synonyms)
     if not heads.candidates or not landmarks.candidates:
         return heads if not heads.candidates else landmarks
-    index = {o.id: i for i, o in enumerate(world.frame.objects)}
-    degrees = relation_degrees(world, relation)
-    scored = []
-    for object_id, type_degree in heads.candidates:
-        best = max(
-            (
-                min(l_degree, float(degrees[index[l_id], index[object_id]]))
-                for l_id, l_degree in landmarks.candidates
-                if l_id != object_id
-            ),
-            default=0.0,
-        )
-        if min(type_degree, best) > 0.0:
-            scored.append((object_id, min(type_degree, best)))
+    related = {r.object_id: r.degree for r in related_to(world, relation, landmarks.candidates)}
+    scored = [
+        (object_id, min(type_degree, related[object_id]))
+        for object_id, type_degree in heads.candidates
+        if object_id in related
+    ]
     return Resolution(tuple(sorted(scored, key=lambda c: -c[1])), types=heads.types)
+
+
+def related_to(
+    world: GroundedScene, relation: str, landmarks: Sequence[tuple[str, float]]
+) -> list[Related]:
+    """Every object in `relation` to some landmark, best first, each with its best landmark:
+
+    deg(x) = max over landmarks l != x of min(deg(l), R(l, x))
+    """
+    if not landmarks:
+        return []
+    index = {o.id: i for i, o in enumerate(world.frame.objects)}
+    ids = world.frame.object_ids()
+    rows = np.array([index[landmark] for landmark, _ in landmarks], dtype=np.intp)
+    weighted = np.minimum(
+        relation_degrees(world, relation)[rows],
+        np.array([degree for _, degree in landmarks])[:, None],
+    )
+    weighted[np.arange(rows.size), rows] = 0.0  # nothing is related to itself
+    best = weighted.argmax(axis=0)
+    degrees = weighted[best, np.arange(len(ids))]
+    found = [
+        Related(ids[x], float(degrees[x]), landmarks[int(best[x])][0])
+        for x in np.flatnonzero(degrees > 0.0)
+    ]
+    return sorted(found, key=lambda r: -r.degree)
 
 
 def _simple(world: GroundedScene, phrase: str, synonyms: Mapping[str, str]) -> Resolution:
@@ -138,7 +185,10 @@ def _simple(world: GroundedScene, phrase: str, synonyms: Mapping[str, str]) -> R
         for o in world.frame.objects
         if o.type_degree(type_name) > 0
     ]
-    return Resolution(tuple(sorted(found, key=lambda c: -c[1])), types=(type_name,))
+    plural = word.casefold().endswith("s") and (
+        _type_of(word[:-1], world.type_names, synonyms) == type_name
+    )
+    return Resolution(tuple(sorted(found, key=lambda c: -c[1])), types=(type_name,), plural=plural)
 
 
 def _type_of(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]) -> str | None:
@@ -155,9 +205,22 @@ def _type_of(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]
 
 def _suggestion(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]) -> str | None:
     from rapidfuzz import fuzz, process  # noqa: PLC0415 - only for words it does not know
+    from rapidfuzz.distance import OSA  # noqa: PLC0415
 
     choices = [*type_names, *(s for s, t in synonyms.items() if t in type_names)]
-    best = process.extractOne(word, choices, scorer=fuzz.WRatio, processor=str.casefold)
-    if best is None or best[1] < 70:
+    close = None
+    if len(word) >= 3:
+        close = process.extractOne(
+            word,
+            choices,
+            scorer=OSA.distance,
+            processor=str.casefold,
+            score_cutoff=SUGGEST_MAX_EDITS,
+        )
+    similar = close or process.extractOne(
+        word, choices, scorer=fuzz.WRatio, processor=str.casefold, score_cutoff=SUGGEST_MIN_SCORE
+    )
+    if similar is None:
         return None
-    return synonyms.get(best[0], best[0]) if best[0] in synonyms else best[0]
+    choice = similar[0]
+    return synonyms.get(choice, choice)

@@ -14,10 +14,11 @@ import numpy.typing as npt
 
 from grounding.frame import Frame, GivenRelation
 from grounding.spatial import spatial_relations
-from grounding.vocabulary import GEOMETRIC_RELATIONS, RELATION_LABELS
+from grounding.vocabulary import CONVERSES, GEOMETRIC_RELATIONS, RELATION_LABELS
 from reasoner import SceneIndividual, scene_individual
 
 FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
 
 
 @dataclass(frozen=True, slots=True)
@@ -41,6 +42,35 @@ class GroundedScene:
     """One (reference, target) matrix per relation word (a converse may be a transposed view)."""
     individual: SceneIndividual
 
+    def statements(self, *, limit: int) -> list[RelationDegree]:
+        """The `limit` strongest relations, strongest first, each said once: a converse with the
+        same degree (B left of C after C right of B) says nothing new.
+
+        Only the strongest 2 * limit + 1 degrees of each matrix can be among them (each said
+        statement hides at most one converse), so a table of a thousand objects is described
+        without listing its million relations.
+        """
+        ids = self.frame.object_ids()
+        found: list[tuple[float, int, int, int]] = []
+        for k, matrix in enumerate(self.relation_degrees):
+            references, targets = _strongest(matrix, 2 * limit + 1)
+            degrees = matrix[references, targets].tolist()
+            found += [
+                (d, k, r, t)
+                for d, r, t in zip(degrees, references.tolist(), targets.tolist(), strict=True)
+            ]
+        said: dict[tuple[str, int, int], float] = {}
+        statements: list[RelationDegree] = []
+        for degree, k, r, t in sorted(found, key=lambda f: (-f[0], f[1], f[2], f[3])):
+            word = self.relation_words[k]
+            if said.get((word, r, t)) == degree:
+                continue  # the converse of one already said
+            said[(CONVERSES[word], t, r)] = degree
+            statements.append(RelationDegree(word, ids[r], ids[t], degree))
+            if len(statements) == limit:
+                break
+        return statements
+
     def relations(self) -> list[RelationDegree]:
         """Every relation with degree > 0, in relation-word then object order."""
         ids = self.frame.object_ids()
@@ -49,6 +79,26 @@ class GroundedScene:
             for k, word in enumerate(self.relation_words)
             for r, t in zip(*np.nonzero(self.relation_degrees[k]), strict=True)
         ]
+
+
+def _strongest(matrix: FloatArray, count: int) -> tuple[IntArray, IntArray]:
+    """(rows, columns) of at most `count` largest positive entries, in no particular order.
+
+    They lie in the `count` rows with the largest maxima, so only those rows are searched.
+    """
+    row_best = matrix.max(axis=1, initial=0.0)
+    rows = _largest(row_best, count)
+    block = matrix[rows]
+    flat = _largest(block.ravel(), count)
+    return rows[flat // matrix.shape[1]], flat % matrix.shape[1]
+
+
+def _largest(values: FloatArray, count: int) -> IntArray:
+    """Indices of the (at most) `count` largest positive values."""
+    if values.size > count:
+        picked = np.argpartition(values, values.size - count)[values.size - count :]
+        return picked[values[picked] > 0.0]
+    return np.flatnonzero(values > 0.0)
 
 
 def ground(frame: Frame) -> GroundedScene:

@@ -210,7 +210,7 @@ def test_synonyms_from_a_file_name_types_for_this_robot(tmp_path: Path) -> None:
         stdin="show scene 2\nwhere is the tome left of the beaker?\n",
     )
     assert result.returncode == 0
-    assert "B (0.50): C is right of B (0.50)" in result.stdout
+    assert "B (a book, 0.70; 'the tome left of the beaker' to 0.50)" in result.stdout
     words.write_text('{"tome": 3}')
     bad = scenechat("--memory", ":memory:", "--no-record", "--synonyms", str(words), stdin="")
     assert bad.returncode == 2

@@ -212,3 +212,28 @@ def test_an_internal_error_becomes_an_error_turn_and_the_chat_goes_on(
     assert turn.intent == "error"
     assert "an internal error stopped me (ZeroDivisionError: division by zero)" in turn.reply
     assert manager.handle("help").intent == "help"
+
+
+def test_an_answered_question_is_recorded_as_what_the_person_said() -> None:
+    """INTERFACES.md: `user` is the utterance as received, also when it answers a question."""
+    manager = DialogueManager(SceneMemory.open(IN_MEMORY))  # the editable demo table
+    manager.handle("put a cup to the right of D")
+    manager.handle("put a cup to the left of B")
+    assert manager.handle("where is the cup?").intent == "clarify"
+    answered = manager.handle("2")
+    assert (answered.user, answered.intent) == ("2", "locate")
+    assert answered.reply.startswith("C2 (a cup, 1.00) is left of B")
+    assert manager.handle("where is the cpu?").reply.endswith("Did you mean 'Cup'? (yes/no)")
+    confirmed = manager.handle("yes")  # "where is the cup?" again: which of the two?
+    assert (confirmed.user, confirmed.intent) == ("yes", "clarify")
+    assert confirmed.reply == "Which one do you mean: C (1.00) or C2 (1.00)?"
+
+
+def test_a_question_left_unanswered_does_not_capture_the_next_utterance() -> None:
+    manager = DialogueManager(SceneMemory.open(IN_MEMORY))
+    manager.handle("put a cup to the right of D")
+    manager.handle("put a cup to the left of B")
+    manager.handle("remove the cup")
+    assert manager.handle("what do you see?").intent == "describe"
+    assert manager.handle("C2").intent == "unknown"  # the question is gone: nothing is removed
+    assert len(manager.world.frame.objects) == 4
