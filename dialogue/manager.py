@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import numpy.typing as npt
 
-from dialogue import replies
+from dialogue import replies, table_talk
 from dialogue.choice import Choice
 from dialogue.errors import SceneNameError, UnknownSceneError
 from dialogue.explanations import explanation, what_is_missing
@@ -36,13 +36,9 @@ from dialogue.understanding import (
 from grounding import (
     Frame,
     GroundedScene,
-    PerceivedObject,
-    Related,
     Resolution,
     demo_frame,
     ground,
-    placement,
-    related_to,
     resolve,
 )
 from grounding.editing import STEP_M, with_moved, with_object, without
@@ -372,19 +368,7 @@ class DialogueManager:
 
     # -- the table: describe and locate ----------------------------------------------------
     def _on_describe(self, utterance: str, _: Request) -> Turn:
-        objects = self.world.frame.objects
-        if not objects:
-            return self._turn(utterance, "describe", "I see nothing on the table.")
-        things = [f"{o.id} ({_typed(*o.likeliest_type())})" for o in objects[:DESCRIBE_OBJECTS]]
-        if len(objects) > DESCRIBE_OBJECTS:
-            things.append(f"{len(objects) - DESCRIBE_OBJECTS} more")
-        relations = self.world.statements(limit=DESCRIBE_RELATIONS)
-        plural = "s" if len(objects) != 1 else ""
-        reply = f"I see {len(objects)} object{plural}: {replies.joined(things)}."
-        if relations:
-            reply += " " + " ".join(
-                f"{_relation_text(r.target, r.relation, r.reference, r.degree)}." for r in relations
-            )
+        reply = table_talk.description(self.world)
         return self._turn(utterance, "describe", reply, scene=self.world.individual)
 
     def _referred(self, utterance: str, intent: str, phrase: str) -> tuple[str, float] | Turn:
@@ -421,57 +405,19 @@ class DialogueManager:
         if request.argument:
             found = resolve(self.world, phrase, synonyms=self.synonyms)
             if found.plural and found.candidates:  # "what is near the books?": any of them
-                return self._related_to(utterance, request.argument, found.candidates, phrase)
+                reply = table_talk.related(
+                    self.world, request.argument, found.candidates, said=phrase
+                )
+                return self._turn(utterance, "locate", reply)
         referred = self._referred(utterance, "locate", phrase)
         if isinstance(referred, Turn):
             return referred
-        landmark, degree = referred
+        object_id, degree = referred
         if request.argument:
-            return self._related_to(utterance, request.argument, (referred,), landmark)
-        where = placement(self.world, landmark)
-        type_name, type_degree = self._object(landmark).likeliest_type()
-        fits = ""
-        if degree < type_degree and _shown_apart(degree, type_degree):  # the landmark fits less
-            fits = f"; {phrase.strip(' ?.!')!r} to {replies.degree_text(degree)}"
-        named = f"{landmark} ({_typed(type_name, type_degree)}{fits})"
-        if not where:
-            reply = f"{named} is on the table, apart from the rest."
-            return self._turn(utterance, "locate", reply)
-        said = [
-            f"{r.relation.replace('_', ' ')} {r.reference} ({replies.degree_text(r.degree)})"
-            for r in where[:DESCRIBE_RELATIONS]
-        ]
-        if len(where) > DESCRIBE_RELATIONS:
-            said.append(f"{len(where) - DESCRIBE_RELATIONS} more")
-        return self._turn(utterance, "locate", f"{named} is {replies.joined(said)}.")
-
-    def _related_to(
-        self,
-        utterance: str,
-        relation_words: str,
-        landmarks: tuple[tuple[str, float], ...],
-        said: str,
-    ) -> Turn:
-        relation = dict(RELATION_PHRASES).get(relation_words.casefold(), "near")
-        found = related_to(self.world, relation, landmarks)
-        phrase = relation.replace("_", " ")
-        many = len(landmarks) > 1
-        place = f"{said} ({_listed([i for i, _ in landmarks])})" if many else said
-        if not found:
-            return self._turn(utterance, "locate", f"Nothing is {phrase} {place}.")
-        listed = [
-            self._related_text(r, f"; {phrase} {r.landmark}" if many else "")
-            for r in found[:DESCRIBE_RELATIONS]
-        ]
-        if len(found) > DESCRIBE_RELATIONS:
-            listed.append(f"{len(found) - DESCRIBE_RELATIONS} more")
-        return self._turn(
-            utterance, "locate", f"{phrase.capitalize()} {place}: {replies.joined(listed)}."
-        )
-
-    def _related_text(self, related: Related, landmark: str) -> str:
-        typed = _typed(*self._object(related.object_id).likeliest_type())
-        return f"{related.object_id} at {replies.degree_text(related.degree)} ({typed}{landmark})"
+            reply = table_talk.related(self.world, request.argument, [referred], said=object_id)
+        else:
+            reply = table_talk.location(self.world, object_id, degree=degree, phrase=phrase)
+        return self._turn(utterance, "locate", reply)
 
     # -- the demo table as a simulator ---------------------------------------------------
     def _editable(self) -> bool:
@@ -543,9 +489,6 @@ class DialogueManager:
         self._choice = Choice(utterance, phrase, tuple(i for i, _ in offered))
         options = replies.alternatives([f"{i} ({replies.degree_text(d)})" for i, d in offered])
         return self._turn(utterance, "clarify", f"Which one do you mean: {options}?")
-
-    def _object(self, object_id: str) -> PerceivedObject:
-        return next(o for o in self.world.frame.objects if o.id == object_id)
 
     # -- similarity and explanations -----------------------------------------------------
     def _on_similarity(self, utterance: str, request: Request) -> Turn:
@@ -727,33 +670,6 @@ class DialogueManager:
             except Exception as error:  # noqa: BLE001 - an observer must never end a conversation
                 self._observers.remove(observer)
                 print(f"scenechat: an observer failed and was turned off: {error}", file=sys.stderr)
-
-
-DESCRIBE_OBJECTS = 12
-DESCRIBE_RELATIONS = 8
-
-
-def _shown_apart(first: float, second: float) -> bool:
-    return replies.degree_text(first) != replies.degree_text(second)
-
-
-def _listed(ids: list[str]) -> str:
-    """`B and D`, or `B, D, E and 97 more` for a crowded table."""
-    if len(ids) <= DESCRIBE_OBJECTS:
-        return replies.joined(ids)
-    shown = DESCRIBE_OBJECTS - 1
-    return replies.joined([*ids[:shown], f"{len(ids) - shown} more"])
-
-
-def _typed(type_name: str, degree: float) -> str:
-    """`a book, 0.80`."""
-    article = "an" if type_name[:1].lower() in "aeiou" else "a"
-    return f"{article} {type_name.lower()}, {replies.degree_text(degree)}"
-
-
-def _relation_text(target: str, relation: str, reference: str, degree: float) -> str:
-    """`D is right of B (0.90)`."""
-    return f"{target} is {relation.replace('_', ' ')} {reference} ({replies.degree_text(degree)})"
 
 
 def _strongest_first(hierarchy: Hierarchy) -> tuple[Subsumption, ...]:

@@ -82,23 +82,21 @@ class GroundedScene:
 
 
 def _strongest(matrix: FloatArray, count: int) -> tuple[IntArray, IntArray]:
-    """(rows, columns) of at most `count` largest positive entries, in no particular order.
+    """(rows, columns) of the `count` largest positive entries, ties to the lowest (row, column).
 
-    They lie in the `count` rows with the largest maxima, so only those rows are searched.
+    They lie in the `count` rows with the largest maxima (ties to the lowest row): every row
+    ranked before an entry's own row holds an entry ranked before it. So only those rows are
+    searched, and the choice is the one a full sort would make.
     """
-    row_best = matrix.max(axis=1, initial=0.0)
-    rows = _largest(row_best, count)
-    block = matrix[rows]
-    flat = _largest(block.ravel(), count)
+    rows = np.sort(_largest(matrix.max(axis=1, initial=0.0), count))
+    flat = _largest(matrix[rows].ravel(), count)
     return rows[flat // matrix.shape[1]], flat % matrix.shape[1]
 
 
 def _largest(values: FloatArray, count: int) -> IntArray:
-    """Indices of the (at most) `count` largest positive values."""
-    if values.size > count:
-        picked = np.argpartition(values, values.size - count)[values.size - count :]
-        return picked[values[picked] > 0.0]
-    return np.flatnonzero(values > 0.0)
+    """Indices of the (at most) `count` largest positive values, ties to the lowest index."""
+    picked = np.argsort(-values, kind="stable")[:count]
+    return picked[values[picked] > 0.0]
 
 
 def ground(frame: Frame) -> GroundedScene:

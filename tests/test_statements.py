@@ -40,7 +40,7 @@ def test_two_books_side_by_side_are_right_of_and_near_each_other_once() -> None:
     ]
 
 
-def brute_force(world: GroundedScene, limit: int) -> list[float]:
+def brute_force(world: GroundedScene, limit: int) -> list[RelationDegree]:
     """Every relation listed, strongest first, each dropped when its converse was said."""
     order = {word: k for k, word in enumerate(world.relation_words)}
     ids = {object_id: i for i, object_id in enumerate(world.frame.object_ids())}
@@ -49,13 +49,13 @@ def brute_force(world: GroundedScene, limit: int) -> list[float]:
         key=lambda r: (-r.degree, order[r.relation], ids[r.reference], ids[r.target]),
     )
     implied: set[tuple[str, str, str, float]] = set()
-    degrees = []
+    kept = []
     for r in listed:
         if (r.relation, r.reference, r.target, r.degree) in implied:
             continue
         implied.add((CONVERSES[r.relation], r.target, r.reference, r.degree))
-        degrees.append(r.degree)
-    return degrees[:limit]
+        kept.append(r)
+    return kept[:limit]
 
 
 positions = st.lists(
@@ -63,9 +63,13 @@ positions = st.lists(
     min_size=1,
     max_size=12,
 )
+# a coarse grid makes many ties (degree 1 straight along an axis), as on a real table
+grid = st.lists(
+    st.tuples(*[st.sampled_from([-0.4, 0.0, 0.4]) for _ in range(3)]), min_size=1, max_size=40
+)
 
 
-@given(positions, st.integers(min_value=1, max_value=10))
+@given(st.one_of(positions, grid), st.integers(min_value=1, max_value=10))
 def test_the_statements_are_the_strongest_relations_with_no_converse_repeated(
     where: list[tuple[float, float, float]], limit: int
 ) -> None:
@@ -80,7 +84,7 @@ def test_the_statements_are_the_strongest_relations_with_no_converse_repeated(
     )
     world = ground(frame)
     statements = world.statements(limit=limit)
-    assert [s.degree for s in statements] == brute_force(world, limit)
+    assert statements == brute_force(world, limit)  # ties too: to the first objects
     keys = {(s.relation, s.reference, s.target, s.degree) for s in statements}
     for s in statements:
         assert (CONVERSES[s.relation], s.target, s.reference, s.degree) not in keys

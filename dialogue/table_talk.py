@@ -1,0 +1,100 @@
+"""What the robot says about the table in front of it: describe and locate, in words.
+
+Pure functions of the grounded scene, so the wording can be read and tested apart from the
+dialogue's state. Long answers are cut at a few items with "and N more": a table of a thousand
+objects gets a sentence, not a page.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from dialogue import replies
+from grounding import GroundedScene, PerceivedObject, Related, placement, related_to
+from grounding.referring import RELATION_PHRASES
+
+DESCRIBE_OBJECTS = 12
+"""Objects named in a description before "and N more"."""
+DESCRIBE_RELATIONS = 8
+"""Relations said in a description or a location before "and N more"."""
+
+
+def description(world: GroundedScene) -> str:
+    """`I see 2 objects: B (a book, 1.00) and D (a book, 0.80). D is right of B (0.90).`"""
+    objects = world.frame.objects
+    if not objects:
+        return "I see nothing on the table."
+    things = _cut([f"{o.id} ({typed(o)})" for o in objects], DESCRIBE_OBJECTS)
+    plural = "s" if len(objects) != 1 else ""
+    said = [
+        f"{r.target} is {_words(r.relation)} {r.reference} ({replies.degree_text(r.degree)})."
+        for r in world.statements(limit=DESCRIBE_RELATIONS)
+    ]
+    return " ".join([f"I see {len(objects)} object{plural}: {replies.joined(things)}.", *said])
+
+
+def location(world: GroundedScene, object_id: str, *, degree: float, phrase: str) -> str:
+    """`C (a cup, 0.60) is left of D (0.90) and right of B (0.50).`
+
+    `degree` is how well the object fits `phrase`; it is said when a landmark in the phrase
+    ("the book left of the cup") makes it fit less than its type does.
+    """
+    item = _object(world, object_id)
+    type_degree = item.likeliest_type()[1]
+    fits = ""
+    if degree < type_degree and replies.degree_text(degree) != replies.degree_text(type_degree):
+        fits = f"; {phrase.strip(' ?.!')!r} to {replies.degree_text(degree)}"
+    named = f"{object_id} ({typed(item)}{fits})"
+    where = placement(world, object_id)
+    if not where:
+        return f"{named} is on the table, apart from the rest."
+    said = [f"{_words(r.relation)} {r.reference} ({replies.degree_text(r.degree)})" for r in where]
+    return f"{named} is {replies.joined(_cut(said, DESCRIBE_RELATIONS))}."
+
+
+def related(
+    world: GroundedScene,
+    relation_words: str,
+    landmarks: Sequence[tuple[str, float]],
+    *,
+    said: str,
+) -> str:
+    """`Left of C: B at 0.50 (a book, 0.70).`, or for several landmarks (a plural) each object
+    with the one it is related to: `Near the books (B and D): C at 0.80 (a cup, 1.00; near D).`"""
+    relation = dict(RELATION_PHRASES).get(relation_words.casefold(), "near")
+    phrase = _words(relation)
+    many = len(landmarks) > 1
+    place = f"{said} ({replies.joined(_cut([i for i, _ in landmarks], DESCRIBE_OBJECTS))})"
+    place = place if many else said
+    found = related_to(world, relation, landmarks)
+    if not found:
+        return f"Nothing is {phrase} {place}."
+    listed = [_related_text(world, r, f"; {phrase} {r.landmark}" if many else "") for r in found]
+    return f"{phrase.capitalize()} {place}: {replies.joined(_cut(listed, DESCRIBE_RELATIONS))}."
+
+
+def typed(item: PerceivedObject) -> str:
+    """`a book, 0.80`: the object's likeliest type and its degree."""
+    type_name, degree = item.likeliest_type()
+    article = "an" if type_name[:1].lower() in "aeiou" else "a"
+    return f"{article} {type_name.lower()}, {replies.degree_text(degree)}"
+
+
+def _related_text(world: GroundedScene, found: Related, landmark: str) -> str:
+    item = _object(world, found.object_id)
+    return f"{found.object_id} at {replies.degree_text(found.degree)} ({typed(item)}{landmark})"
+
+
+def _object(world: GroundedScene, object_id: str) -> PerceivedObject:
+    return next(o for o in world.frame.objects if o.id == object_id)
+
+
+def _words(relation: str) -> str:
+    return relation.replace("_", " ")
+
+
+def _cut(items: list[str], limit: int) -> list[str]:
+    """The first items, and "N more" for the rest (never "1 more" in place of the item)."""
+    if len(items) <= limit:
+        return items
+    return [*items[: limit - 1], f"{len(items) - limit + 1} more"]
