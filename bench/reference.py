@@ -6,8 +6,10 @@ fuzzyDL answers `min-instance?` one query at a time through its MILP solver; sce
 all classes for an example in one pass. Reported: time per query for each, the ratio, and the
 number of pairs on which they agree (within 1e-3: fuzzyDL answers to 4 decimals). Where they
 differ, the pair is asked of fuzzyDL again in a knowledge base holding only that example and
-that class: fuzzy-dl-owl2 with CBC is not always right in larger knowledge bases (its answers
-there change from run to run), and asked alone it gives scenechat's degree.
+that class, and the class features the example lacks are listed. Every disagreement seen so far
+is such a pair: with no filler for a feature, `some feature atLeast...` is 0, so the class's
+g-and is 0 (scenechat's answer), yet fuzzy-dl-owl2 with CBC now and then answers a positive
+degree there, a different one from run to run and sometimes also when asked alone.
 """
 
 from __future__ import annotations
@@ -118,6 +120,7 @@ def run(*, scenes: int) -> dict[str, Any]:
                 "fuzzydl_full_kb": a,
                 "fuzzydl_alone": alone,
                 "scenechat": ours[n][o],
+                "example_lacks": sorted(set(memory.scene_class(o)) - set(memory.examples(n)[0])),
             }
             for n, o, a, alone in reasked
         ],
@@ -152,9 +155,11 @@ def run(*, scenes: int) -> dict[str, Any]:
     )
     disagreements: list[dict[str, Any]] = result["disagreements"]
     for d in disagreements:
+        lacks = ", ".join(d["example_lacks"]) or "nothing"
         print(
             f"  {d['example_of']}'s example in {d['class']}: fuzzyDL {d['fuzzydl_full_kb']:.4f} in"
             f" the full KB, {d['fuzzydl_alone']:.4f} alone; scenechat {d['scenechat']:.4f}"
+            f" (the example lacks {lacks})"
         )
     return result
 
