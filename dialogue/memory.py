@@ -8,15 +8,24 @@ a file that is not a scenechat memory is refused and left byte-for-byte as it wa
 The reasoner's view (a `ClassTable` and the sparse hierarchy) is kept in step with the file and
 updated incrementally: one class against all others per change, never the whole hierarchy.
 
-Schema (version 1):
+Schema (version 2):
     meta(key, value)                         application, schema_version, fuzziness, threshold
     scenes(id, name, taught_at, fuzziness, forgotten)   live names unique in any case
     class_features(scene_id, feature, lower, upper)     the class as it stands
     examples(id, scene_id, taught_at)                   every example taught for a scene
     example_features(example_id, feature, count)
-    subsumptions(sub_id, sup_id, degree)     deg(sub ⊑ sup) > 0 between live scenes
+    pair_blocks(id, scene_id, sub, sup, degrees)        the hierarchy, one block per scene
     acts(id, kind, scene_id, payload, at)    the undo log: learn, widen, forget, rename
 Forgetting only marks a scene (so undo can bring it back); its pairs leave the hierarchy.
+
+The hierarchy is stored as blocks rather than one row per pair, because reading a million rows
+took most of a second and a block is read as three arrays. Whenever a scene becomes live or its
+class changes (learn, widen, undoing a widen or a forgetting) one block is written for it: its
+pairs (degree > 0, both directions) against every scene live at that moment, as packed
+little-endian arrays. The degree of a pair of live scenes is then the one in the newer of their
+two blocks (absent there: 0), since that block was computed when both had the classes they
+have now. Schema 1 kept one row per pair; its migration puts each pair in the block of the
+later-learned of its two scenes.
 """
 
 from __future__ import annotations
@@ -24,7 +33,7 @@ from __future__ import annotations
 import datetime as dt
 import json
 import sqlite3
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,7 +44,7 @@ from dialogue.errors import (
     SceneNameError,
     UnknownSceneError,
 )
-from dialogue.pair_buffer import PairBuffer
+from dialogue.pair_buffer import PairBuffer, write_block
 from reasoner import (
     DEFAULT_FUZZINESS,
     DEFAULT_THRESHOLD,
@@ -51,14 +60,8 @@ from reasoner import (
     pairs_with,
 )
 
-SCHEMA_VERSION = 1
-MIGRATIONS: dict[int, tuple[str, ...]] = {}
-"""SQL that takes a memory from schema version k to k + 1, for every k below SCHEMA_VERSION.
-
-Version 1 is the first released schema, so there is nothing to migrate yet. When the schema
-changes, SCHEMA_VERSION goes up and the statements that upgrade the previous version go here;
-`open` then upgrades an older memory in one transaction, after copying it aside.
-"""
+SCHEMA_VERSION = 2
+Step = str | Callable[[sqlite3.Connection], None]
 APPLICATION_ID = 0x53434854  # "SCHT": marks the SQLite file as scenechat's
 IN_MEMORY = ":memory:"
 BUSY_TIMEOUT_MS = 5_000
@@ -92,13 +95,14 @@ CREATE TABLE example_features (
     count REAL NOT NULL,
     PRIMARY KEY (example_id, feature)
 ) WITHOUT ROWID;
-CREATE TABLE subsumptions (
-    sub_id INTEGER NOT NULL REFERENCES scenes(id) ON DELETE CASCADE,
-    sup_id INTEGER NOT NULL REFERENCES scenes(id) ON DELETE CASCADE,
-    degree REAL NOT NULL,
-    PRIMARY KEY (sub_id, sup_id)
-) WITHOUT ROWID;
-CREATE INDEX subsumptions_sup ON subsumptions (sup_id);
+CREATE TABLE pair_blocks (
+    id INTEGER PRIMARY KEY,
+    scene_id INTEGER NOT NULL REFERENCES scenes(id) ON DELETE CASCADE,
+    sub BLOB NOT NULL,
+    sup BLOB NOT NULL,
+    degrees BLOB NOT NULL
+);
+CREATE INDEX pair_blocks_scene ON pair_blocks (scene_id);
 CREATE TABLE acts (
     id INTEGER PRIMARY KEY,
     kind TEXT NOT NULL,
@@ -270,16 +274,17 @@ class SceneMemory:
                 spelling[name.casefold()] = name
                 scene_class = learn_class(example, fuzziness=self.settings.fuzziness)
                 table, row = table.with_class(name, scene_class)
-                new_pairs.update(pairs_with(table, row))
-                learned.append((name, example, scene_class, row))
+                pairs = pairs_with(table, row)  # against every scene live, the batch's so far too
+                new_pairs.update(pairs)
+                learned.append((name, example, scene_class, row, pairs))
             ids = dict(self._ids)
-            for name, example, scene_class, _ in learned:
+            for name, example, scene_class, _, pairs in learned:
                 ids[name] = self._insert_scene(name)
                 self._write_class(ids[name], scene_class)
                 self._insert_example(ids[name], example)
+                self._write_block(ids[name], pairs, ids)
                 self._log("learn", ids[name], {})
-            self._insert_pairs(new_pairs, ids)
-        for name, _, _, row in learned:
+        for name, _, _, row, _ in learned:
             self._ids[name], self._rows[name], self._spelling[name.casefold()] = (
                 ids[name],
                 row,
@@ -287,7 +292,7 @@ class SceneMemory:
             )
         self._table = table
         self._add_pairs(new_pairs)
-        return [scene_class for _, _, scene_class, _ in learned]
+        return [scene_class for _, _, scene_class, _, _ in learned]
 
     def widened(self, name: str, example: SceneIndividual) -> SceneClass:
         """The class `name` would become if `example` were taught for it too (nothing changes)."""
@@ -304,7 +309,7 @@ class SceneMemory:
             pairs = pairs_with(table, row)
             self._write_class(scene_id, scene_class, replace=True)
             example_id = self._insert_example(scene_id, example)
-            self._replace_pairs(scene_id, pairs)
+            self._write_block(scene_id, pairs, self._ids)
             self._log("widen", scene_id, {"previous": _triples(previous), "example": example_id})
         self._replace(stored, table, row, pairs)
         return scene_class
@@ -315,7 +320,7 @@ class SceneMemory:
             stored = self.resolve(name)
             scene_id = self._ids[stored]
             self._db.execute("UPDATE scenes SET forgotten = 1 WHERE id = ?", (scene_id,))
-            self._delete_pairs(scene_id)
+            self._db.execute("DELETE FROM pair_blocks WHERE scene_id = ?", (scene_id,))
             self._log("forget", scene_id, {})
         self._evict(stored)
         return stored
@@ -363,7 +368,7 @@ class SceneMemory:
         with self._transaction():
             self._write_class(scene_id, previous, replace=True)
             self._db.execute("DELETE FROM examples WHERE id = ?", (payload["example"],))
-            self._replace_pairs(scene_id, pairs)
+            self._write_block(scene_id, pairs, self._ids)
             self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
         self._replace(name, table, row, pairs)
         return Undone("widen", name)
@@ -378,7 +383,7 @@ class SceneMemory:
         pairs = pairs_with(table, row)
         with self._transaction():
             self._db.execute("UPDATE scenes SET forgotten = 0 WHERE id = ?", (scene_id,))
-            self._insert_pairs(pairs, self._ids | {name: scene_id})
+            self._write_block(scene_id, pairs, self._ids | {name: scene_id})
             self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
         self._admit(name, scene_id, table, row, pairs)
         return Undone("forget", name)
@@ -538,20 +543,12 @@ class SceneMemory:
         )
         return example_id
 
-    def _insert_pairs(self, pairs: dict[Pair, float], ids: dict[str, int]) -> None:
-        self._db.executemany(
-            "INSERT INTO subsumptions VALUES (?, ?, ?)",
-            [(ids[a], ids[b], d) for (a, b), d in pairs.items()],
-        )
-
-    def _delete_pairs(self, scene_id: int) -> None:
-        self._db.execute(
-            "DELETE FROM subsumptions WHERE sub_id = ? OR sup_id = ?", (scene_id, scene_id)
-        )
-
-    def _replace_pairs(self, scene_id: int, pairs: dict[Pair, float]) -> None:
-        self._delete_pairs(scene_id)
-        self._insert_pairs(pairs, self._ids)
+    def _write_block(self, scene_id: int, pairs: dict[Pair, float], ids: dict[str, int]) -> None:
+        """The scene's pairs against every live scene, superseding its older block."""
+        self._db.execute("DELETE FROM pair_blocks WHERE scene_id = ?", (scene_id,))
+        sub = [ids[a] for a, _ in pairs]
+        sup = [ids[b] for _, b in pairs]
+        write_block(self._db, scene_id, sub, sup, list(pairs.values()))
 
     def _log(self, kind: str, scene_id: int, payload: dict[str, object]) -> None:
         self._db.execute(
@@ -676,7 +673,13 @@ def _migrate(connection: sqlite3.Connection, location: str) -> None:
         connection.execute("BEGIN IMMEDIATE")
         for step in range(version, SCHEMA_VERSION):
             for statement in MIGRATIONS[step]:
-                connection.execute(statement)
+                if isinstance(statement, str):
+                    connection.execute(statement)
+                else:
+                    statement(connection)
+        connection.execute(
+            "UPDATE meta SET value = ? WHERE key = 'schema_version'", (str(SCHEMA_VERSION),)
+        )
         connection.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
 
 
@@ -729,3 +732,40 @@ def _read_settings(connection: sqlite3.Connection) -> MemorySettings:
         return MemorySettings(float(meta["fuzziness"]), float(meta["threshold"]))
     except (KeyError, ValueError):
         return MemorySettings()
+
+
+def _blocks_from_rows(connection: sqlite3.Connection) -> None:
+    """Schema 1 -> 2: each stored pair into the block of the later-learned of its scenes.
+
+    Blocks are written in the order the scenes were learned, so that scene's block is the newer
+    one, as the rule for reading them (see the module's docstring) requires.
+    """
+    live = [i for (i,) in connection.execute("SELECT id FROM scenes WHERE forgotten = 0")]
+    blocks: dict[int, tuple[list[int], list[int], list[float]]] = {i: ([], [], []) for i in live}
+    for sub, sup, degree in connection.execute("SELECT sub_id, sup_id, degree FROM subsumptions"):
+        block = blocks.get(max(sub, sup))
+        if block is not None:
+            block[0].append(sub)
+            block[1].append(sup)
+            block[2].append(degree)
+    for scene_id in sorted(blocks):
+        write_block(connection, scene_id, *blocks[scene_id])
+
+
+MIGRATIONS: dict[int, tuple[Step, ...]] = {
+    1: (
+        """CREATE TABLE pair_blocks (
+            id INTEGER PRIMARY KEY,
+            scene_id INTEGER NOT NULL REFERENCES scenes(id) ON DELETE CASCADE,
+            sub BLOB NOT NULL,
+            sup BLOB NOT NULL,
+            degrees BLOB NOT NULL
+        )""",
+        "CREATE INDEX pair_blocks_scene ON pair_blocks (scene_id)",
+        _blocks_from_rows,
+        "DROP TABLE subsumptions",
+    ),
+}
+"""What takes a memory from schema version k to k + 1 (SQL, or a function of the connection),
+for every k below SCHEMA_VERSION; `open` upgrades an older memory in one transaction, after
+copying it aside."""
