@@ -13,7 +13,7 @@ import re
 import sys
 import time
 import traceback
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -25,7 +25,7 @@ from dialogue.errors import SceneNameError, UnknownSceneError
 from dialogue.explanations import explanation, what_is_missing
 from dialogue.memory import SceneMemory
 from dialogue.names import match_name
-from dialogue.turn import Match, Subsumption, Turn, TurnEvent
+from dialogue.turn import Edges, Match, Subsumption, Turn, TurnEvent
 from dialogue.understanding import (
     MAX_NAME_CHARS,
     MAX_UTTERANCE_CHARS,
@@ -306,7 +306,7 @@ class DialogueManager:
 
     def _on_list(self, utterance: str, _: Request) -> Turn:
         names = self.memory.names()
-        edges = _strongest_first(self.memory.hierarchy)
+        hierarchy = self.memory.hierarchy
         if not names:
             reply = "I don't know any scenes yet. Show me one and say 'this is a ...'."
         else:
@@ -315,17 +315,16 @@ class DialogueManager:
             )
             reply = f"I know {len(names)} scene{'s' if len(names) != 1 else ''}: "
             reply += replies.joined(shown) + "."
-            if edges:
-                reply += " " + " ".join(
-                    f"{e.sub} is a kind of {replies.graded(e.sup, e.degree)}."
-                    for e in edges[:LIST_RELATIONS]
-                )
-            if len(edges) > LIST_RELATIONS:
+            reply += "".join(
+                f" {sub} is a kind of {replies.graded(sup, degree)}."
+                for sub, sup, degree in hierarchy.strongest_first(LIST_RELATIONS)
+            )
+            if len(hierarchy) > LIST_RELATIONS:
                 reply += (
-                    f" And {len(edges) - LIST_RELATIONS} weaker relations: ask 'how is A related "
-                    "to B?' about any two."
+                    f" And {len(hierarchy) - LIST_RELATIONS} weaker relations: ask 'how is A "
+                    "related to B?' about any two."
                 )
-        return self._turn(utterance, "list", reply, scenes=names, hierarchy=edges)
+        return self._turn(utterance, "list", reply, scenes=names, hierarchy=Edges(hierarchy))
 
     def _on_yes(self, utterance: str, _: Request) -> Turn:
         return self._turn(utterance, "unknown", "There is nothing for me to confirm right now.")
@@ -633,7 +632,7 @@ class DialogueManager:
         matches: tuple[Match, ...] | None = None,
         learned: str | None = None,
         scenes: tuple[str, ...] | None = None,
-        hierarchy: tuple[Subsumption, ...] | None = None,
+        hierarchy: Sequence[Subsumption] | None = None,
         error: str | None = None,
     ) -> Turn:
         return Turn(
@@ -670,21 +669,6 @@ class DialogueManager:
             except Exception as error:  # noqa: BLE001 - an observer must never end a conversation
                 self._observers.remove(observer)
                 print(f"scenechat: an observer failed and was turned off: {error}", file=sys.stderr)
-
-
-def _strongest_first(hierarchy: Hierarchy) -> tuple[Subsumption, ...]:
-    """Every pair, highest degree first, ties in the order the scenes were taught."""
-    order = np.lexsort((hierarchy.sup, hierarchy.sub, -hierarchy.degrees))
-    labels = hierarchy.labels
-    return tuple(
-        Subsumption(labels[a], labels[b], d)
-        for a, b, d in zip(
-            hierarchy.sub[order].tolist(),
-            hierarchy.sup[order].tolist(),
-            hierarchy.degrees[order].tolist(),
-            strict=True,
-        )
-    )
 
 
 @dataclass(frozen=True, slots=True)

@@ -6,9 +6,9 @@ to draw it, so that they never have to reach into the manager.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, overload
 
 from grounding import GroundedScene
 from reasoner import Hierarchy, SceneClass
@@ -27,6 +27,27 @@ class Subsumption:
     degree: float
 
 
+class Edges(Sequence[Subsumption]):
+    """Every pair of a hierarchy snapshot, strongest first, made into objects only when read:
+    a memory of 10,000 scenes has a million pairs, and only `--json` output reads them all."""
+
+    def __init__(self, hierarchy: Hierarchy) -> None:
+        self._hierarchy = hierarchy
+        self._items: tuple[Subsumption, ...] | None = None
+
+    def __len__(self) -> int:
+        return len(self._hierarchy)
+
+    @overload
+    def __getitem__(self, index: int) -> Subsumption: ...
+    @overload
+    def __getitem__(self, index: slice) -> Sequence[Subsumption]: ...
+    def __getitem__(self, index: int | slice) -> Subsumption | Sequence[Subsumption]:
+        if self._items is None:
+            self._items = tuple(Subsumption(*e) for e in self._hierarchy.strongest_first())
+        return self._items[index]
+
+
 @dataclass(frozen=True)
 class Turn:
     """One turn, in the shape of INTERFACES.md's JSON turn output."""
@@ -40,7 +61,7 @@ class Turn:
     matches: tuple[Match, ...] | None = None
     learned: str | None = None
     scenes: tuple[str, ...] | None = None
-    hierarchy: tuple[Subsumption, ...] | None = None
+    hierarchy: Sequence[Subsumption] | None = None
     error: str | None = None
     extra: Mapping[str, Any] = field(default_factory=dict)
 

@@ -112,7 +112,9 @@ class ClassTable:
         """A table from (feature, lower, upper) triples per class: the bulk path of a store."""
         features = tuple(sorted({f for row in rows for f, _, _ in row}))
         columns = {f: j for j, f in enumerate(features)}
-        buffers = _Buffers.allocate(max(len(names), 8), max(len(features), 8))
+        # room to learn: the first class after opening would otherwise copy the whole table
+        rows_room = len(names) + max(8, len(names) // 4)
+        buffers = _Buffers.allocate(rows_room, len(features) + max(8, len(features) // 4))
         row_index = np.repeat(np.arange(len(rows)), [len(row) for row in rows])
         flat = [item for row in rows for item in row]
         column_index = np.array([columns[f] for f, _, _ in flat], dtype=np.intp)

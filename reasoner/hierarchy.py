@@ -68,6 +68,26 @@ class Hierarchy(Mapping[Pair, float]):
         ):
             yield labels[a], labels[b], d
 
+    def strongest_first(self, limit: int | None = None) -> list[tuple[str, str, float]]:
+        """(sub, sup, degree), highest degree first, ties in the order the classes were added
+        (by id); with `limit`, only that many, found without sorting the rest."""
+        picked = np.arange(len(self.degrees))
+        if limit is not None and limit < len(picked):
+            cutoff = np.partition(self.degrees, len(picked) - limit)[len(picked) - limit]
+            picked = np.flatnonzero(self.degrees >= cutoff)
+        order = picked[np.lexsort((self.sup[picked], self.sub[picked], -self.degrees[picked]))]
+        order = order[:limit]
+        labels = self.labels
+        return [
+            (labels[a], labels[b], d)
+            for a, b, d in zip(
+                self.sub[order].tolist(),
+                self.sup[order].tolist(),
+                self.degrees[order].tolist(),
+                strict=True,
+            )
+        ]
+
     def degree(self, sub: str, sup: str) -> float:
         """deg(sub ⊑ sup); 1 for a class and itself, 0 for a pair not stored."""
         return 1.0 if sub == sup else self._index.get((sub, sup), 0.0)

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from reasoner import (
     ClassTable,
+    Hierarchy,
     SceneClass,
     SceneIndividual,
     Shoulder,
@@ -243,3 +244,29 @@ def test_sigma_counts_do_not_depend_on_how_types_are_batched_or_matrices_laid_ou
     with patch.object(sigma_count, "SCRATCH_ELEMENTS", scratch_elements):
         np.testing.assert_allclose(sigma_counts(types, relations), expected, atol=1e-12)
         np.testing.assert_allclose(sigma_counts(types, target_major), expected, atol=1e-12)
+
+
+@given(
+    st.lists(
+        st.tuples(
+            st.integers(min_value=0, max_value=6),
+            st.integers(min_value=0, max_value=6),
+            st.sampled_from([0.25, 0.5, 1.0]),  # few values: many ties
+        ),
+        max_size=30,
+        unique_by=lambda t: (t[0], t[1]),
+    ),
+    st.integers(min_value=1, max_value=12),
+)
+def test_the_strongest_pairs_are_the_head_of_the_full_order(
+    pairs: list[tuple[int, int, float]], limit: int
+) -> None:
+    hierarchy = Hierarchy(
+        np.array([a for a, _, _ in pairs], dtype=np.int64),
+        np.array([b for _, b, _ in pairs], dtype=np.int64),
+        np.array([d for _, _, d in pairs]),
+        {i: f"s{i}" for i in range(7)},
+    )
+    by_hand = sorted(pairs, key=lambda p: (-p[2], p[0], p[1]))  # ties: in the order taught
+    assert hierarchy.strongest_first() == [(f"s{a}", f"s{b}", d) for a, b, d in by_hand]
+    assert hierarchy.strongest_first(limit) == hierarchy.strongest_first()[:limit]
