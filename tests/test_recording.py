@@ -24,7 +24,7 @@ from tests.conftest import (
     scenechat,
     start_scenechat,
 )
-from viz import paths
+from viz import paths, turn_logging
 from viz.reading import entity_rows, transcript
 from viz.recorder import open_recorder
 
@@ -376,3 +376,14 @@ def test_a_recorded_tour_passes_verifies_and_reviews(tmp_path: Path) -> None:
     review = scenechat("review", str(path)).stdout
     assert re.search(r"\[\d+\] you: quit\n", review)
     assert "library ⊑ breakfast table: 0.6667" in review
+
+
+def test_a_huge_memory_logs_the_best_matching_scenes_and_a_zero_for_those_that_drop_out(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(turn_logging, "MAX_RECOGNITION_SERIES", 2)
+    state = turn_logging.RecordingState()
+    series = turn_logging.recognition_series
+    assert series({"a": 0.1, "b": 0.9, "c": 0.5}, state) == {"b": 0.9, "c": 0.5}
+    assert series({"a": 0.8, "b": 0.9, "c": 0.0}, state) == {"a": 0.8, "b": 0.9, "c": 0.0}
+    assert series({"a": 0.3}, state) == {"a": 0.3}  # fewer than the cap: all of them

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import heapq
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -28,6 +29,10 @@ MAX_GRAPH_EDGES = 5_000
 """Beyond this many pairs the graphs are not drawn (a note says so): no viewer lays them out."""
 MAX_FIRST_DOCUMENTS = 500
 """A session opened on a larger memory writes class documents only for classes it changes."""
+MAX_RECOGNITION_SERIES = 1_000
+"""Up to this many learned scenes, each has its degree logged at every turn. A larger memory
+logs the best-matching this many (and a 0 for any that dropped out since the last turn): no
+plot shows more, and each scalar costs the turn about 30 microseconds."""
 
 
 @dataclass
@@ -38,6 +43,8 @@ class RecordingState:
     class_documents: set[str] = field(default_factory=set)
     world: GroundedScene | None = None
     """The percepts last drawn: the viewer keeps showing them until new ones come."""
+    recognition_series: set[str] = field(default_factory=set)
+    """The scenes whose degree was logged at the last turn."""
 
 
 @dataclass(frozen=True)
@@ -59,11 +66,23 @@ def log_turn(
     if event.world is not None and event.world is not state.world:
         _log_world(rr, rec, event.world, state, options)
         state.world = event.world
-    for name, degree in event.degrees.items():
+    for name, degree in recognition_series(event.degrees, state).items():
         rec.log(f"{paths.RECOGNITION}/{rr.escape_entity_path_part(name)}", rr.Scalars(degree))
     if event.knowledge_changed:
         _log_hierarchy(rr, rec, event)
         _log_classes(rr, rec, event, state)
+
+
+def recognition_series(degrees: Mapping[str, float], state: RecordingState) -> dict[str, float]:
+    """Every scene's degree, or for a memory beyond MAX_RECOGNITION_SERIES the best ones."""
+    if len(degrees) <= MAX_RECOGNITION_SERIES:
+        shown = dict(degrees)
+    else:
+        best = heapq.nlargest(MAX_RECOGNITION_SERIES, degrees.items(), key=lambda item: item[1])
+        shown = dict(best)
+        shown.update((name, 0.0) for name in state.recognition_series - shown.keys())
+    state.recognition_series = {name for name, degree in shown.items() if degree > 0.0}
+    return shown
 
 
 def _log_world(
@@ -124,13 +143,15 @@ def _display_positions(world: GroundedScene) -> Any:
 
 def _log_hierarchy(rr: Any, rec: Any, event: TurnEvent) -> None:
     names = list(event.scene_names)
-    edges = list(event.hierarchy.edges())
-    if not names or len(edges) > MAX_GRAPH_EDGES:
+    if not names or len(event.hierarchy) > MAX_GRAPH_EDGES:
         rec.log(paths.HIERARCHY, rr.Clear(recursive=True))
         if names:
-            note = f"{len(edges)} hierarchy pairs: too many to draw; see `scenechat review`"
+            note = (
+                f"{len(event.hierarchy)} hierarchy pairs: too many to draw; see `scenechat review`"
+            )
             rec.log(paths.DIALOGUE, rr.TextLog(note, level="DEBUG"))
         return
+    edges = list(event.hierarchy.edges())
     rec.log(
         paths.HIERARCHY,
         rr.GraphNodes(node_ids=names, labels=names),
