@@ -89,8 +89,24 @@ class Hierarchy(Mapping[Pair, float]):
         ]
 
     def degree(self, sub: str, sup: str) -> float:
-        """deg(sub ⊑ sup); 1 for a class and itself, 0 for a pair not stored."""
-        return 1.0 if sub == sup else self._index.get((sub, sup), 0.0)
+        """deg(sub ⊑ sup); 1 for a class and itself, 0 for a pair not stored.
+
+        Found by one vectorised pass rather than a dict of every pair: after each change a new
+        snapshot is asked about one pair or two, and a million-pair dict would take a second.
+        """
+        if sub == sup:
+            return 1.0
+        if "_index" in self.__dict__:  # the mapping interface already built it
+            return self._index.get((sub, sup), 0.0)
+        ids = self._ids
+        if sub not in ids or sup not in ids:
+            return 0.0
+        found = np.flatnonzero((self.sub == ids[sub]) & (self.sup == ids[sup]))
+        return float(self.degrees[found[0]]) if found.size else 0.0
+
+    @cached_property
+    def _ids(self) -> dict[str, int]:
+        return {label: i for i, label in self.labels.items()}
 
     @cached_property
     def _index(self) -> dict[Pair, float]:
