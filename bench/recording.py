@@ -4,7 +4,8 @@ A session on a table of N objects (positions only, so most pairs have a directio
 asks "what is this?" turn after turn, once with the same percepts (the world is drawn only when
 it changes) and once with a new frame every turn (what a perception stream does). The
 recorder's share of each turn is timed around its call, including the flush; the file's growth
-is divided by the number of turns. Arrows are drawn for relations above 0.1 (the default).
+is divided by the number of turns. Arrows are drawn for relations above 0.1 (the default), each
+once and at most turn_logging.MAX_ARROWS of them.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from typing import Any
 from bench.m1 import geometry_frame
 from bench.timing import print_table
 from dialogue import IN_MEMORY, DialogueManager, SceneMemory, TurnEvent
+from viz import turn_logging
 from viz.recorder import open_recorder
 
 TURNS = 40
@@ -51,7 +53,8 @@ def _measure(objects: int) -> dict[str, Any]:
             SceneMemory.open(IN_MEMORY), frame=geometry_frame(objects, seed=objects)
         )
         timings: list[float] = []
-        arrows = sum(1 for r in manager.world.relations() if r.degree > 0.1)
+        strongest = manager.world.statements(limit=turn_logging.MAX_ARROWS)
+        arrows = sum(1 for r in strongest if r.degree > 0.1)
 
         def timed(event: TurnEvent) -> None:
             started = time.perf_counter()

@@ -387,3 +387,18 @@ def test_a_huge_memory_logs_the_best_matching_scenes_and_a_zero_for_those_that_d
     assert series({"a": 0.1, "b": 0.9, "c": 0.5}, state) == {"b": 0.9, "c": 0.5}
     assert series({"a": 0.8, "b": 0.9, "c": 0.0}, state) == {"a": 0.8, "b": 0.9, "c": 0.0}
     assert series({"a": 0.3}, state) == {"a": 0.3}  # fewer than the cap: all of them
+
+
+def test_each_relation_is_drawn_once_not_again_as_its_converse(tmp_path: Path) -> None:
+    frame = tmp_path / "frame.json"  # B 30 cm right of A: right_of 1, near (0.30 - 0.20) / 0.25
+    frame.write_text(
+        '{"objects": [{"id": "A", "types": {"Book": 1}, "position": [0, 0.4, 0]},'
+        ' {"id": "B", "types": {"Book": 1}, "position": [0.3, 0.4, 0]}]}'
+    )
+    path = tmp_path / "once.rrd"
+    result = scenechat(
+        "--percepts", str(frame), "--memory", ":memory:", "--record", str(path), stdin="hi\n"
+    )
+    assert result.returncode == 0, result.stderr
+    row = entity_rows(path, paths.RELATIONS, ("Arrows3D:labels",))[0]
+    assert row.values["Arrows3D:labels"] == ["right_of 1.00", "near 0.40"]  # no left_of back

@@ -25,6 +25,9 @@ _PALETTE = (
     (158, 157, 36),
 )
 
+MAX_ARROWS = 2_000
+"""Relations drawn per frame, strongest first, each once (no converse arrow back): a table of
+200 objects has 70,000 above 0.1, which no one reads and which cost 200 ms a frame."""
 MAX_GRAPH_EDGES = 5_000
 """Beyond this many pairs the graphs are not drawn (a note says so): no viewer lays them out."""
 MAX_FIRST_DOCUMENTS = 500
@@ -105,7 +108,8 @@ def _log_world(
         ),
     )
     index = {item.id: i for i, item in enumerate(objects)}
-    shown = [r for r in world.relations() if r.degree > options.arrows_above]
+    strongest = world.statements(limit=MAX_ARROWS)
+    shown = [r for r in strongest if r.degree > options.arrows_above]
     rec.log(
         paths.RELATIONS,
         rr.Arrows3D(
@@ -115,6 +119,8 @@ def _log_world(
         ),
     )
     features = "\n".join(f"- {f}: {c:.4g}" for f, c in world.individual.items())
+    if len(shown) == MAX_ARROWS:
+        features += f"\n\n(arrows: the {MAX_ARROWS} strongest relations)"
     rec.log(paths.SCENE, rr.TextDocument(features or "(no features)", media_type="text/markdown"))
 
 
