@@ -45,7 +45,12 @@ def chat(
     if source is sys.stdin and source.isatty() and out.isatty() and not as_json:
         from dialogue.terminal import TerminalInput  # noqa: PLC0415 - only for a real terminal
 
-        terminal = TerminalInput(prompt=PROMPT, history=history, names=manager.memory.names)
+        terminal = TerminalInput(
+            prompt=PROMPT,
+            history=history,
+            names=manager.memory.names,
+            things=lambda: _things_on_the_table(manager),
+        )
     if not as_json:
         print(greeting(manager, percepts=percepts), file=out, flush=True)
     while not manager.finished:
@@ -76,3 +81,9 @@ def _show(turn: Turn, out: TextIO, *, as_json: bool) -> None:
         print(json.dumps(turn.to_json(), ensure_ascii=False), file=out, flush=True)
     else:
         print(f"robot: {turn.reply}", file=out, flush=True)
+
+
+def _things_on_the_table(manager: DialogueManager) -> list[str]:
+    """Object ids and type words of the current percepts, for completion."""
+    objects = manager.world.frame.objects
+    return [*(o.id for o in objects), *(t.lower() for t in manager.world.type_names)]

@@ -1,8 +1,9 @@
 """The chat's line editor on a real terminal: prompt_toolkit, with history and completion.
 
 History is kept across sessions in the scenechat home; Tab completes the phrases scenechat
-understands and the names of learned scenes; Ctrl-C abandons the line being typed; Ctrl-D ends
-the chat. Imported only when the input is a terminal.
+understands, the names of learned scenes after the phrases that take one, and the objects on the
+table (ids and type words) after the phrases about the table; Ctrl-C abandons the line being
+typed; Ctrl-D ends the chat. Imported only when the input is a terminal.
 """
 
 from __future__ import annotations
@@ -34,13 +35,31 @@ PHRASES = (
     "help",
     "quit",
 )
+TABLE_PHRASES = (
+    "what do you see?",
+    "where is the ",
+    "what is left of the ",
+    "what is right of the ",
+    "what is near the ",
+    "what is behind the ",
+    "what is in front of the ",
+    "put a ",
+    "move the ",
+    "remove the ",
+)
+"""Phrases about the table: what follows them is an object (an id or a type word)."""
 
 
 class SceneCompleter(Completer):
-    """Phrases at the start of a line; learned scene names after them."""
+    """Phrases at the start of a line; then scene names, or the objects on the table."""
 
-    def __init__(self, names: Callable[[], Iterable[str]]) -> None:
+    def __init__(
+        self,
+        names: Callable[[], Iterable[str]],
+        things: Callable[[], Iterable[str]] = tuple,
+    ) -> None:
         self._names = names
+        self._things = things
 
     def get_completions(
         self,
@@ -49,22 +68,28 @@ class SceneCompleter(Completer):
     ) -> Iterator[Completion]:
         typed = document.text_before_cursor
         lowered = typed.casefold()
-        for phrase in PHRASES:
+        for phrase in (*PHRASES, *TABLE_PHRASES):
             if phrase.startswith(lowered) and phrase != lowered:
                 yield Completion(phrase, start_position=-len(typed))
-        for phrase in PHRASES:
-            if phrase.endswith(" ") and lowered.startswith(phrase):
-                rest = lowered[len(phrase) :]
-                for name in self._names():
-                    if name.casefold().startswith(rest):
-                        yield Completion(name, start_position=-len(rest))
+        for phrases, words in ((PHRASES, self._names), (TABLE_PHRASES, self._things)):
+            for phrase in phrases:
+                if phrase.endswith(" ") and lowered.startswith(phrase):
+                    rest = lowered[len(phrase) :]
+                    for word in words():
+                        if word.casefold().startswith(rest) and " " not in rest:
+                            yield Completion(word, start_position=-len(rest))
 
 
 class TerminalInput:
     """Reads one line at a time from the person at the terminal."""
 
     def __init__(
-        self, *, prompt: str, history: Path | None, names: Callable[[], Iterable[str]]
+        self,
+        *,
+        prompt: str,
+        history: Path | None,
+        names: Callable[[], Iterable[str]],
+        things: Callable[[], Iterable[str]] = tuple,
     ) -> None:
         self._prompt = prompt
         stored = None
@@ -76,7 +101,7 @@ class TerminalInput:
                 stored = None  # no history file then; the chat works without it
         self._session: PromptSession[str] = PromptSession(
             history=stored or InMemoryHistory(),
-            completer=SceneCompleter(names),
+            completer=SceneCompleter(names, things),
             complete_while_typing=False,
         )
 

@@ -12,6 +12,10 @@ import time
 from pathlib import Path
 
 import pytest
+from prompt_toolkit.completion import CompleteEvent
+from prompt_toolkit.document import Document
+
+from dialogue.terminal import SceneCompleter
 
 
 class Terminal:
@@ -100,9 +104,29 @@ def test_tab_completes_phrases_and_scene_names(terminal: Terminal) -> None:
     terminal.type("this is a breakfast table\r")
     terminal.wait_for("I learned 'breakfast table'")
     terminal.wait_for("you>")
-    terminal.type("is this a brea\t\r")
+    terminal.type("is this a brea\t")
+    terminal.wait_for("is this a breakfast table")  # completion runs in the background
+    terminal.type("\r")
     terminal.wait_for("Yes: this is breakfast table (definitely, 1.00).")
+    terminal.wait_for("you>")
+    terminal.type("where is the bo\t")  # the demo table's books: B 1.00, D .80
+    terminal.wait_for("where is the book")  # completion runs in the background: wait for it
+    terminal.type("\r")
+    terminal.wait_for("B (a book, 1.00) is left of D (0.90).")
     terminal.wait_for("you>")
     terminal.type("quit\r")
     terminal.wait_for("Goodbye")
     assert terminal.close() == 0
+
+
+def test_the_completer_offers_table_phrases_then_the_objects_on_the_table() -> None:
+    completer = SceneCompleter(lambda: ["reading desk"], lambda: ["B", "C2", "book", "cup"])
+
+    def offered(text: str) -> list[str]:
+        return [c.text for c in completer.get_completions(Document(text), CompleteEvent())]
+
+    assert "where is the " in offered("wh")
+    assert offered("where is the c") == ["C2", "cup"]
+    assert offered("remove the ") == ["B", "C2", "book", "cup"]
+    assert offered("is this a rea") == ["reading desk"]  # scene names after scene phrases
+    assert offered("where is the cup near the ") == []  # only right after the phrase
