@@ -38,7 +38,8 @@ def sigma_counts(
     read in place, not copied), so `relation_degrees[k][r, t]` is "t stands in relation k to r".
     Returns (types, relations). Only targets of a type (degree > 0) can contribute to its
     counts, so each type looks at its own targets alone: the work is (relations x objects x
-    targets of the type).
+    targets of the type). A matrix stored target-major (the transpose of a contiguous
+    [target, reference] array, as grounding hands them over) is read without a copy.
     """
     types = np.asarray(type_degrees, dtype=float)
     matrices = (
@@ -58,18 +59,22 @@ def sigma_counts(
     for k, matrix in enumerate(matrices):
         by_target = _target_major(matrix)
         for batch in batches:
-            pairs = scratch[: batch.targets.size]  # [(type, target), reference]
-            np.take(by_target, batch.targets, axis=0, out=pairs, mode="clip")  # valid: no check
-            np.minimum(pairs, batch.degrees, out=pairs)
-            pairs[batch.own_reference] = 0.0  # t != r
-            maxima = (
-                pairs.max(axis=0, keepdims=True)  # reduceat is far slower on one large block
-                if len(batch.types) == 1
-                else np.maximum.reduceat(pairs, batch.starts, axis=0)
-            )
-            for j, row in zip(batch.types, maxima.tolist(), strict=True):
-                counts[j, k] = math.fsum(row)
+            counts[batch.types, k] = _batch_counts(by_target, batch, scratch)
     return counts
+
+
+def _batch_counts(by_target: FloatArray, batch: _Batch, scratch: FloatArray) -> list[float]:
+    """Equation (2) for each type of the batch, against one relation given [target, reference]."""
+    pairs = scratch[: batch.targets.size]  # [(type, target), reference]
+    np.take(by_target, batch.targets, axis=0, out=pairs, mode="clip")  # indices valid: no check
+    np.minimum(pairs, batch.degrees, out=pairs)
+    pairs[batch.own_reference] = 0.0  # t != r
+    maxima = (
+        pairs.max(axis=0, keepdims=True)  # reduceat is far slower on one large block
+        if len(batch.types) == 1
+        else np.maximum.reduceat(pairs, batch.starts, axis=0)
+    )
+    return [math.fsum(row) for row in maxima.tolist()]
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,14 +92,15 @@ class _Batch:
 
 
 def _batches(types: FloatArray, *, max_rows: int) -> list[_Batch]:
+    """Types in order, grouped while their targets fit in `max_rows` (a type alone may not)."""
     type_of_row, targets = np.nonzero(types.T > 0.0)  # grouped by type
     present, starts = np.unique(type_of_row, return_index=True)
     ends = [*starts[1:].tolist(), targets.size]
     batches: list[_Batch] = []
     first = 0
     for i in range(len(present)):
-        last_row = i + 1 == len(present) or ends[i + 1] - int(starts[first]) > max_rows
-        if last_row:
+        next_overflows = i + 1 == len(present) or ends[i + 1] - int(starts[first]) > max_rows
+        if next_overflows:
             rows = slice(int(starts[first]), ends[i])
             batch_targets = targets[rows]
             batches.append(
