@@ -52,6 +52,7 @@ RELATION_PHRASES: tuple[tuple[str, str], ...] = (
 )
 CLOSE_DEGREES = 0.1
 """Two candidates closer than this are both named, and the robot asks."""
+_ROUNDING = 1e-9  # 1.0 - 0.9 is 0.0999...98 in floating point: .1 apart is not "closer than .1"
 SUGGEST_MAX_EDITS = 1
 """A word one edit (a transposition included: "cpu") from a type name gets a "did you mean"."""
 SUGGEST_MIN_SCORE = 70
@@ -84,7 +85,7 @@ class Resolution:
     def ambiguous(self) -> bool:
         return (
             len(self.candidates) > 1
-            and self.candidates[0][1] - self.candidates[1][1] < CLOSE_DEGREES
+            and self.candidates[0][1] - self.candidates[1][1] < CLOSE_DEGREES - _ROUNDING
         )
 
 

@@ -91,3 +91,22 @@ def test_placement_says_where_an_object_is_including_relations_given_as_their_co
         ("right_of", "B", 0.5),
     ]
     assert all(r.target == "C" for r in where)
+
+
+@pytest.mark.parametrize(("second", "asks"), [(0.9, False), (0.91, True), (0.95, True)])
+def test_candidates_a_tenth_apart_are_not_close_but_nearer_ones_are(
+    second: float, asks: bool
+) -> None:
+    """1.0 - 0.9 is 0.0999...98 in floating point: a tenth apart must still count as a tenth."""
+    world = ground(
+        parse_frame(
+            {
+                "objects": [
+                    {"id": "C1", "types": {"Cup": 1.0}, "position": [0, 0, 0]},
+                    {"id": "C2", "types": {"Cup": second}, "position": [0.3, 0, 0]},
+                ]
+            },
+            source="t",
+        )
+    )
+    assert resolve(world, "the cup").ambiguous is asks
