@@ -376,6 +376,10 @@ def test_a_recorded_tour_passes_verifies_and_reviews(tmp_path: Path) -> None:
     review = scenechat("review", str(path)).stdout
     assert re.search(r"\[\d+\] you: quit\n", review)
     assert "library ⊑ breakfast table: 0.6667" in review
+    at_the_end = review.split("Scene classes at the end, as recorded (4)")[1].split("history")[0]
+    assert "# library" in at_the_end
+    assert "# study" not in at_the_end  # renamed: gone from what the robot knows
+    assert re.search(r"turn (\d+): study gone .*\n  turn \1: library defined", review)
 
 
 def test_a_huge_memory_logs_the_best_matching_scenes_and_a_zero_for_those_that_drop_out(

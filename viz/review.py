@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -16,7 +17,8 @@ LOOPBACK = "127.0.0.1"
 
 
 def review(recording: Path, *, web: bool = False, port: int = 9090) -> int:
-    """Print transcript, scenes taught, final hierarchy and timings; exit status as `main`.
+    """Print transcript, scenes known and their history, final hierarchy and timings; exit
+    status as `main`.
 
     With `web`, serve rerun's web viewer for the file instead, bound to the loopback address
     only (rerun's own default is every interface), until Ctrl-C.
@@ -86,11 +88,35 @@ def _stop(process: subprocess.Popen[bytes]) -> None:
 
 
 def _print_classes(recording: Path, entities: list[str]) -> None:
-    print("\nScenes taught")
+    """The scenes known at the end with their classes, then when each was defined or dropped."""
+    documents: dict[str, tuple[int, str]] = {}  # scene -> (turn, its latest class document)
+    events: list[tuple[int, int, str]] = []  # (turn, gone first, what happened)
     for entity in (e for e in entities if e.startswith(paths.CLASSES + "/")):
-        for row in entity_rows(recording, entity, ("TextDocument:text",)):
-            text = (row.values["TextDocument:text"] or [""])[0]
-            print(f"  (turn {row.turn}) " + text.replace("\n", "\n    "))
+        scene = re.sub(r"\\(.)", r"\1", entity[len(paths.CLASSES) + 1 :])  # rerun's escapes
+        written = [
+            (row.turn, 1, (row.values["TextDocument:text"] or [""])[0])
+            for row in entity_rows(recording, entity, ("TextDocument:text",))
+        ]
+        cleared = [
+            (row.turn, 0, "") for row in entity_rows(recording, entity, ("Clear:is_recursive",))
+        ]
+        known = False
+        for turn, kind, text in sorted(written + cleared):
+            if kind == 0:
+                events.append((turn, 0, f"{scene} gone (forgotten, renamed or undone)"))
+                documents.pop(scene, None)
+            else:
+                events.append((turn, 1, f"{scene} {'changed' if known else 'defined'}"))
+                documents[scene] = (turn, text)
+            known = kind == 1
+    print(f"\nScene classes at the end, as recorded ({len(documents)})")
+    for turn, text in sorted(documents.values()):
+        print(f"  (since turn {turn}) " + text.replace("\n", "\n    "))
+    if not documents:
+        print("  (none)")
+    print("\nScene history")
+    for turn, _, event in sorted(events):
+        print(f"  turn {turn}: {event}")
 
 
 def _print_hierarchy(recording: Path) -> None:
