@@ -1,0 +1,37 @@
+"""The benchmarks still run (tiny sizes): a figure nobody can reproduce is not a figure.
+
+Speed is not asserted here (see bench/); only that each benchmark runs and reports what the
+README quotes from it.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from bench import latency, m1, recording, scale
+
+
+def test_scale_reports_recognition_learning_and_opening() -> None:
+    (row,) = scale.run([10], kinds=("typical",))
+    assert {"recognise_ms", "learn_ms", "open_s", "hierarchy_load_s", "rss_mb"} <= set(row)
+
+
+def test_m1_and_grounding_report_every_size() -> None:
+    assert [(r["objects"], r["relations"]) for r in m1.run([10], [1, 7])] == [(10, 1), (10, 7)]
+    (row,) = m1.run_geometry([10])
+    assert row["ground_ms"] > 0.0
+
+
+def test_recording_reports_time_and_bytes_per_turn() -> None:
+    (row,) = recording.run([5])
+    assert row["new_percepts"]["bytes_per_turn"] > 0
+
+
+def test_latency_reports_every_intent_and_the_crowded_table(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(latency, "ROUNDS", 1)
+    monkeypatch.setattr(latency, "CROWDED_OBJECTS", 30)
+    report = latency.run(scenes=10)
+    assert {"describe", "locate", "teach", "list"} <= set(report["by_intent"])
+    assert set(report["crowded_table"]) == set(latency.TABLE_UTTERANCES)
