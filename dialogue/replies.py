@@ -49,9 +49,16 @@ def alternatives(items: Sequence[str]) -> str:
     return ", ".join(items[:-1]) + " or " + items[-1]
 
 
+FEATURES_SHOWN = 16
+"""A reply names at most this many features; a crowded table's scene has seventy."""
+
+
 def features_text(counts: Sequence[tuple[str, float]]) -> str:
-    """`hasBookRight 1.20, hasCupRight 0.50`."""
-    return ", ".join(f"{name} {degree_text(value)}" for name, value in counts)
+    """`hasBookRight 1.20, hasCupRight 0.50`, or the first 15 and `and 55 more`."""
+    said = [f"{name} {degree_text(value)}" for name, value in counts]
+    if len(said) > FEATURES_SHOWN:
+        said = [*said[: FEATURES_SHOWN - 1], f"and {len(said) - FEATURES_SHOWN + 1} more"]
+    return ", ".join(said)
 
 
 def class_text(scene_class: Mapping[str, Shoulder]) -> str:

@@ -237,3 +237,22 @@ def test_a_question_left_unanswered_does_not_capture_the_next_utterance() -> Non
     assert manager.handle("what do you see?").intent == "describe"
     assert manager.handle("C2").intent == "unknown"  # the question is gone: nothing is removed
     assert len(manager.world.frame.objects) == 4
+
+
+def test_a_crowded_table_is_learned_in_a_sentence_not_a_page() -> None:
+    frame = parse_frame(
+        {
+            "objects": [
+                {"id": f"o{i}", "types": {f"T{i}": 1.0}, "position": [0.2 * i, 0.0, 0.0]}
+                for i in range(12)
+            ]
+        },
+        source="t",
+    )
+    manager = DialogueManager(SceneMemory.open(IN_MEMORY), frame=frame)
+    reply = manager.handle("this is a long shelf").reply
+    features = len(manager.world.individual)  # 12 types in a row: right, left, near each
+    assert features > 16
+    assert reply.endswith(f", and {features - 15} more.")
+    assert reply.count("has") == 15
+    assert manager.memory.scene_class("long shelf").keys() == dict(manager.world.individual).keys()
