@@ -18,13 +18,9 @@ Schema (version 2):
     acts(id, kind, scene_id, payload, at)    the undo log: learn, widen, forget, rename
 Forgetting only marks a scene (so undo can bring it back); its pairs leave the hierarchy.
 
-The hierarchy is stored as blocks rather than one row per pair, because reading a million rows
-took most of a second and a block is read as three arrays. Whenever a scene becomes live or its
-class changes (learn, widen, undoing a widen or a forgetting) one block is written for it: its
-pairs (degree > 0, both directions) against every scene live at that moment, as packed
-little-endian arrays. The degree of a pair of live scenes is then the one in the newer of their
-two blocks (absent there: 0), since that block was computed when both had the classes they
-have now. Schema 1 kept one row per pair; its migration puts each pair in the block of the
+The hierarchy is stored as one block of packed arrays per scene (dialogue/pair_blocks.py),
+written whenever a scene becomes live or its class changes (learn, widen, undoing a widen or a
+forgetting). Schema 1 kept one row per pair; its migration puts each pair in the block of the
 later-learned of its two scenes.
 """
 
@@ -44,7 +40,8 @@ from dialogue.errors import (
     SceneNameError,
     UnknownSceneError,
 )
-from dialogue.pair_buffer import PairBuffer, write_block
+from dialogue.pair_blocks import write_block
+from dialogue.pair_buffer import PairBuffer
 from reasoner import (
     DEFAULT_FUZZINESS,
     DEFAULT_THRESHOLD,
@@ -545,7 +542,6 @@ class SceneMemory:
 
     def _write_block(self, scene_id: int, pairs: dict[Pair, float], ids: dict[str, int]) -> None:
         """The scene's pairs against every live scene, superseding its older block."""
-        self._db.execute("DELETE FROM pair_blocks WHERE scene_id = ?", (scene_id,))
         sub = [ids[a] for a, _ in pairs]
         sup = [ids[b] for _, b in pairs]
         write_block(self._db, scene_id, sub, sup, list(pairs.values()))

@@ -1,5 +1,4 @@
-"""The hierarchy in memory: growable parallel arrays of (sub id, sup id, degree), and its blocks
-on disk.
+"""The hierarchy in memory: growable parallel arrays of (sub id, sup id, degree).
 
 Appends write past the end of the arrays (doubling their capacity when full) and removals build
 new arrays, so a view of the first n pairs, once handed out, never changes: snapshots of the
@@ -14,11 +13,11 @@ from typing import TypeVar
 import numpy as np
 import numpy.typing as npt
 
+from dialogue.pair_blocks import read_pairs
+
 IntArray = npt.NDArray[np.int64]
 _T = TypeVar("_T", bound=np.generic)
 FloatArray = npt.NDArray[np.float64]
-_IDS = np.dtype("<i8")
-_DEGREES = np.dtype("<f8")
 
 
 class PairBuffer:
@@ -28,48 +27,8 @@ class PairBuffer:
 
     @classmethod
     def load(cls, connection: sqlite3.Connection) -> PairBuffer:
-        """The live pairs, each from the newer of its two scenes' blocks (see dialogue/memory.py).
-
-        A few thousand blobs become a few arrays; which pairs count is decided in numpy, so a
-        million pairs load in tens of milliseconds.
-        """
-        live = [i for (i,) in connection.execute("SELECT id FROM scenes WHERE forgotten = 0")]
-        newest_of_live = (
-            "SELECT max(b.id) AS id, b.scene_id FROM pair_blocks b JOIN scenes s "
-            "ON s.id = b.scene_id WHERE s.forgotten = 0 GROUP BY b.scene_id"
-        )  # older blocks of a scene never count
-        newest = {scene_id: block_id for block_id, scene_id in connection.execute(newest_of_live)}
-        (count,) = connection.execute(
-            "SELECT coalesce(sum(length(degrees)), 0) FROM pair_blocks "
-            f"WHERE id IN (SELECT id FROM ({newest_of_live}))"
-        ).fetchone()
-        sub, sup, owners = (np.empty(count // 8, dtype=np.int64) for _ in range(3))
-        degrees = np.empty(count // 8)
-        start = 0
-        for block_id, owner, sub_blob, sup_blob, degree_blob in connection.execute(
-            "SELECT id, scene_id, sub, sup, degrees FROM pair_blocks ORDER BY id"
-        ):  # one block at a time: the blobs never all sit in memory
-            if newest.get(owner) != block_id:
-                continue
-            end = start + len(degree_blob) // 8
-            sub[start:end] = np.frombuffer(sub_blob, dtype=_IDS)
-            sup[start:end] = np.frombuffer(sup_blob, dtype=_IDS)
-            degrees[start:end] = np.frombuffer(degree_blob, dtype=_DEGREES)
-            owners[start:end] = owner
-            start = end
-        sub, sup, owners, degrees = sub[:start], sup[:start], owners[:start], degrees[:start]
-        size = max([*live, int(sub.max(initial=0)), int(sup.max(initial=0))]) + 1
-        newest_block = np.zeros(size, dtype=np.int64)  # 0: the scene has no block
-        newest_block[list(newest)] = list(newest.values())
-        alive = np.zeros(size, dtype=bool)
-        alive[live] = True
-        others = np.where(sub == owners, sup, sub)
-        keep = alive[others]
-        keep &= newest_block[others] < newest_block[owners]
-        del others, owners
-        if keep.all():
-            return cls(sub, sup, degrees)
-        return cls(sub[keep], sup[keep], degrees[keep])
+        """The stored hierarchy (dialogue/pair_blocks.py), ready to grow."""
+        return cls(*read_pairs(connection))
 
     def __len__(self) -> int:
         return self._used
@@ -98,25 +57,6 @@ class PairBuffer:
         keep = (sub != scene_id) & (sup != scene_id)
         self._sub, self._sup, self._degrees = sub[keep], sup[keep], degrees[keep]
         self._used = len(self._degrees)
-
-
-def write_block(
-    connection: sqlite3.Connection,
-    scene_id: int,
-    sub: list[int],
-    sup: list[int],
-    degrees: list[float],
-) -> None:
-    """One scene's block: its pairs as packed little-endian arrays (ids int64, degrees float64)."""
-    connection.execute(
-        "INSERT INTO pair_blocks (scene_id, sub, sup, degrees) VALUES (?, ?, ?, ?)",
-        (
-            scene_id,
-            np.asarray(sub, dtype=_IDS).tobytes(),
-            np.asarray(sup, dtype=_IDS).tobytes(),
-            np.asarray(degrees, dtype=_DEGREES).tobytes(),
-        ),
-    )
 
 
 def _grown(array: npt.NDArray[_T], capacity: int, used: int) -> npt.NDArray[_T]:
