@@ -32,9 +32,10 @@ class FeatureCheck:
 
 
 def checks(scene_class: SceneClass, scene: SceneIndividual) -> list[FeatureCheck]:
-    """Every feature of the class against the scene, weakest first."""
+    """Every feature of the class against the scene, weakest first; among equally weak ones
+    those the scene lacks altogether first, as the plainest reason."""
     found = [FeatureCheck(f, s, scene.value(f), s(scene.value(f))) for f, s in scene_class.items()]
-    return sorted(found, key=lambda c: (c.degree, c.feature))
+    return sorted(found, key=lambda c: (c.degree, c.count > 0.0, c.feature))
 
 
 def explanation(name: str, scene_class: SceneClass, scene: SceneIndividual, degree: float) -> str:

@@ -49,6 +49,7 @@ from reasoner import (
     Hierarchy,
     ScenechatError,
     SceneIndividual,
+    lacking_counts,
     ranked,
     recognition_degrees,
 )
@@ -545,15 +546,27 @@ class DialogueManager:
             named = self._explained
         elif matches := self._matches():
             named = matches[0].name
+        elif (closest := self._closest()) is not None:
+            reply = f"Nothing I know fits this scene; the closest is {closest!r}. " + explanation(
+                closest, self.memory.scene_class(closest), self.world.individual, 0.0
+            )
+            return self._turn(utterance, "explain", reply, scene=self.world.individual)
         else:
             return self._turn(
-                utterance,
-                "explain",
-                "There is nothing to explain yet: this scene matches nothing I know.",
+                utterance, "explain", "There is nothing to explain yet: I know no scenes."
             )
         degree = self._degrees().get(named, 0.0)
         reply = explanation(named, self.memory.scene_class(named), self.world.individual, degree)
         return self._turn(utterance, "explain", reply, scene=self.world.individual)
+
+    def _closest(self) -> str | None:
+        """The learned scene this one lacks the fewest features of (the first taught on ties)."""
+        table = self.memory.table
+        lacking = lacking_counts(table, self.world.individual)
+        live = table.live_rows()
+        if live.size == 0:
+            return None
+        return table.name(int(live[np.argmin(lacking[live])]))
 
     def _on_missing(self, utterance: str, request: Request) -> Turn:
         named = self._named(utterance, "explain", request.name or "")

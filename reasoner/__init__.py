@@ -10,7 +10,7 @@ surface is what this module exports; everything else is implementation.
   form)
 """
 
-from reasoner.class_table import ClassTable, ranked, recognition_degrees
+from reasoner.class_table import ClassTable, lacking_counts, ranked, recognition_degrees
 from reasoner.errors import (
     EmptySceneError,
     FuzzinessError,
@@ -66,6 +66,7 @@ __all__ = [
     "feature_name",
     "generalised_class",
     "hierarchy_of",
+    "lacking_counts",
     "learn_class",
     "pairs_with",
     "ranked",

@@ -303,6 +303,19 @@ def _general_degrees(
     return result
 
 
+def lacking_counts(table: ClassTable, individual: SceneIndividual) -> IntArray:
+    """How many of each row's class features the scene lacks entirely (-1 for dead rows).
+
+    Any one such feature puts the degree at 0, so among classes the scene matches not at all
+    the one lacking fewest is the closest, the one worth explaining.
+    """
+    columns, _ = table.query(individual)
+    mask = table.mask()
+    counts: IntArray = mask.sum(axis=1) - mask[:, columns].sum(axis=1)
+    counts[~table.alive] = -1
+    return counts
+
+
 def ranked(table: ClassTable, degrees: FloatArray) -> list[tuple[str, float]]:
     """(name, degree) for every row with degree > 0, highest first, ties in row order."""
     rows = np.flatnonzero(degrees > 0.0)

@@ -256,3 +256,21 @@ def test_a_crowded_table_is_learned_in_a_sentence_not_a_page() -> None:
     assert reply.endswith(f", and {features - 15} more.")
     assert reply.count("has") == 15
     assert manager.memory.scene_class("long shelf").keys() == dict(manager.world.individual).keys()
+
+
+def test_why_when_nothing_fits_explains_the_closest_scene_by_what_it_lacks() -> None:
+    manager = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
+    manager.handle("this is a breakfast table")  # needs hasBookRight >= 1.2, hasCupRight >= .5
+    manager.handle("show scene 1")  # hasBookRight .8 only
+    manager.handle("this is a reading desk")
+    manager.set_frame(
+        parse_frame(
+            {"objects": [{"id": "P", "types": {"Pen": 1}, "position": [0, 0, 0]}]}, source="t"
+        )
+    )
+    assert manager.handle("what is this?").matches == ()
+    reply = manager.handle("why?").reply
+    # both lack everything; reading desk lacks one feature, breakfast table two: the closest
+    assert reply.startswith("Nothing I know fits this scene; the closest is 'reading desk'.")
+    assert "because of hasBookRight: 'reading desk' needs hasBookRight 0.80 or more" in reply
+    assert "this scene has none, which gives 0.00" in reply

@@ -18,6 +18,7 @@ from reasoner import (
     Shoulder,
     extended,
     hierarchy_of,
+    lacking_counts,
     learn_class,
     recognition_degrees,
     sigma_count,
@@ -270,3 +271,16 @@ def test_the_strongest_pairs_are_the_head_of_the_full_order(
     by_hand = sorted(pairs, key=lambda p: (-p[2], p[0], p[1]))  # ties: in the order taught
     assert hierarchy.strongest_first() == [(f"s{a}", f"s{b}", d) for a, b, d in by_hand]
     assert hierarchy.strongest_first(limit) == hierarchy.strongest_first()[:limit]
+
+
+def test_lacking_counts_count_the_class_features_a_scene_has_none_of() -> None:
+    table = ClassTable.from_classes(
+        {
+            "A": learn_class(SceneIndividual.of({"f1": 1.0, "f2": 1.0})),
+            "B": learn_class(SceneIndividual.of({"f1": 2.0})),
+            "C": learn_class(SceneIndividual.of({"f3": 1.0})),
+        }
+    )
+    scene = SceneIndividual.of({"f1": 0.1, "f4": 1.0})  # f1 present (even if weak), f4 unknown
+    assert lacking_counts(table, scene).tolist() == [1, 0, 1]
+    assert lacking_counts(table.without_row(1), scene).tolist() == [1, -1, 1]
