@@ -5,8 +5,8 @@ two books); the person says something; the robot answers from the newest frame. 
 command line does is available like this: `DialogueManager` takes one utterance and returns one
 `Turn`, and observers (the recorder, or your own logging) see every turn.
 
-    .venv/bin/python examples/robot_loop.py            # prints the conversation
-    .venv/bin/python examples/robot_loop.py --record   # and writes robot_loop.rrd beside it
+    .venv/bin/python examples/robot_loop.py                        # prints the conversation
+    .venv/bin/python examples/robot_loop.py --record loop.rrd      # and records it
 """
 
 from __future__ import annotations
@@ -32,14 +32,14 @@ def perceived(cup_x_m: float) -> Frame:
     )
 
 
-def main(record: bool) -> int:
+def main(record: Path | None) -> int:
     memory = SceneMemory.open(IN_MEMORY)  # a file path keeps what it learns across runs
     robot = DialogueManager(memory, frame=perceived(0.6))
     recorder = None
-    if record:
+    if record is not None:
         from viz.recorder import open_recorder  # noqa: PLC0415 - only when asked
 
-        recorder = open_recorder(Path(__file__).with_name("robot_loop.rrd"))
+        recorder = open_recorder(record)
         robot.observe(recorder)
 
     def say(utterance: str) -> None:
@@ -68,4 +68,5 @@ def _log_turn(event: TurnEvent) -> None:
 
 
 if __name__ == "__main__":
-    sys.exit(main(record="--record" in sys.argv[1:]))
+    arguments = sys.argv[1:]
+    sys.exit(main(Path(arguments[1]) if arguments[:1] == ["--record"] else None))
