@@ -11,6 +11,7 @@ Exit status: 0 success, 1 an expectation failed, 2 a usage or input error (with 
 from __future__ import annotations
 
 import argparse
+import importlib.metadata
 import json
 import os
 import sys
@@ -280,12 +281,20 @@ def _degree(text: str) -> float:
     return value
 
 
+def _version() -> str:
+    """The installed distribution's version: pyproject.toml is the one place it is written."""
+    try:
+        return importlib.metadata.version("scenechat")
+    except importlib.metadata.PackageNotFoundError:
+        return "(not installed)"
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="scenechat",
         description="Teach a robot tabletop scenes by example and ask it what it sees.",
     )
-    parser.add_argument("--version", action="version", version="scenechat 0.1.0")
+    parser.add_argument("--version", action="version", version=f"scenechat {_version()}")
     commands = parser.add_subparsers(dest="command", required=True)
     shared = argparse.ArgumentParser(add_help=False)
     shared.add_argument("--percepts", metavar="PATH", help="a JSON frame file, or - for stdin")

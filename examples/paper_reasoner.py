@@ -10,6 +10,8 @@ misprint corrected (see README).
 
 from __future__ import annotations
 
+import argparse
+
 from reasoner import (
     ClassTable,
     SceneIndividual,
@@ -54,4 +56,5 @@ def main() -> int:
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__.split("\n")[0]).parse_args()  # --help
     raise SystemExit(main())

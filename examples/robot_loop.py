@@ -11,6 +11,7 @@ command line does is available like this: `DialogueManager` takes one utterance 
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -68,5 +69,6 @@ def _log_turn(event: TurnEvent) -> None:
 
 
 if __name__ == "__main__":
-    arguments = sys.argv[1:]
-    sys.exit(main(Path(arguments[1]) if arguments[:1] == ["--record"] else None))
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--record", metavar="PATH.rrd", type=Path, help="record the session")
+    sys.exit(main(parser.parse_args().record))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -215,3 +216,9 @@ def test_synonyms_from_a_file_name_types_for_this_robot(tmp_path: Path) -> None:
     bad = scenechat("--memory", ":memory:", "--no-record", "--synonyms", str(words), stdin="")
     assert bad.returncode == 2
     assert "expected an object of words to type names" in bad.stderr
+
+
+def test_the_version_is_the_one_pyproject_declares() -> None:
+    declared = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())
+    result = scenechat("--version")
+    assert result.stdout.strip() == f"scenechat {declared['project']['version']}"
