@@ -387,8 +387,13 @@ class DialogueManager:
     def _not_found(self, utterance: str, intent: str, phrase: str, found: Resolution) -> Turn:
         if found.unknown_word is None:
             return self._turn(utterance, intent, f"I see no {_strip_article(phrase)} here.")
+        if not found.unknown_word:
+            reply = "Which object? Name it by its id or type, as in 'where is the cup?'."
+            return self._turn(utterance, intent, reply)
         reply = f"I don't know what {found.unknown_word!r} is."
-        if found.suggestion is not None:
+        if found.suggestion is None:
+            reply = reply[:-1] + ": no object on the table has that id or type."
+        else:
             said = re.sub(
                 rf"\b{re.escape(found.unknown_word)}\b",
                 found.suggestion.lower(),
@@ -402,13 +407,15 @@ class DialogueManager:
 
     def _on_locate(self, utterance: str, request: Request) -> Turn:
         phrase = request.name or ""
-        if request.argument:
-            found = resolve(self.world, phrase, synonyms=self.synonyms)
-            if found.plural and found.candidates:  # "what is near the books?": any of them
+        found = resolve(self.world, phrase, synonyms=self.synonyms)
+        if found.plural and len(found.candidates) > 1:  # all of them, not one to choose
+            if request.argument:  # "what is near the books?": near any of them
                 reply = table_talk.related(
                     self.world, request.argument, found.candidates, said=phrase
                 )
-                return self._turn(utterance, "locate", reply)
+            else:  # "where are the cups?"
+                reply = table_talk.locations(self.world, found.candidates, phrase=phrase)
+            return self._turn(utterance, "locate", reply)
         referred = self._referred(utterance, "locate", phrase)
         if isinstance(referred, Turn):
             return referred

@@ -17,6 +17,8 @@ DESCRIBE_OBJECTS = 12
 """Objects named in a description before "and N more"."""
 DESCRIBE_RELATIONS = 8
 """Relations said in a description or a location before "and N more"."""
+LOCATED_TOGETHER = 4
+"""Objects located in one reply to a plural ("where are the cups?"), three relations each."""
 
 
 def description(world: GroundedScene) -> str:
@@ -33,7 +35,14 @@ def description(world: GroundedScene) -> str:
     return " ".join([f"I see {len(objects)} object{plural}: {replies.joined(things)}.", *said])
 
 
-def location(world: GroundedScene, object_id: str, *, degree: float, phrase: str) -> str:
+def location(
+    world: GroundedScene,
+    object_id: str,
+    *,
+    degree: float,
+    phrase: str,
+    limit: int = DESCRIBE_RELATIONS,
+) -> str:
     """`C (a cup, 0.60) is left of D (0.90) and right of B (0.50).`
 
     `degree` is how well the object fits `phrase`; it is said when a landmark in the phrase
@@ -49,7 +58,18 @@ def location(world: GroundedScene, object_id: str, *, degree: float, phrase: str
     if not where:
         return f"{named} is on the table, apart from the rest."
     said = [f"{_words(r.relation)} {r.reference} ({replies.degree_text(r.degree)})" for r in where]
-    return f"{named} is {replies.joined(_cut(said, DESCRIBE_RELATIONS))}."
+    return f"{named} is {replies.joined(_cut(said, limit))}."
+
+
+def locations(world: GroundedScene, found: Sequence[tuple[str, float]], *, phrase: str) -> str:
+    """Where each of several objects is ("where are the cups?"), the strongest relations each."""
+    said = [
+        location(world, object_id, degree=degree, phrase=phrase, limit=3)
+        for object_id, degree in found[:LOCATED_TOGETHER]
+    ]
+    if len(found) > LOCATED_TOGETHER:
+        said.append(f"And {len(found) - LOCATED_TOGETHER} more.")
+    return " ".join(said)
 
 
 def related(

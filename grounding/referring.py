@@ -172,7 +172,7 @@ def related_to(
 
 
 def _simple(world: GroundedScene, phrase: str, synonyms: Mapping[str, str]) -> Resolution:
-    word = _ARTICLES.sub("", phrase.strip()).strip(" ?.!")
+    word = _ARTICLES.sub("", phrase.strip() + " ").strip(" ?.!")  # "the" alone: no word at all
     for item in world.frame.objects:
         if item.id == word:
             return Resolution(((item.id, 1.0),))
