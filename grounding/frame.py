@@ -20,8 +20,10 @@ from grounding.vocabulary import RELATION_LABELS
 DEFAULT_SIZE_M: tuple[float, float, float] = (0.1, 0.1, 0.1)
 """Extents assumed for an object whose frame gives no `size`: a 10 cm cube."""
 
-MAX_OBJECTS = 10_000
-"""A frame larger than this is refused rather than ground for seconds: no tabletop has it."""
+MAX_OBJECTS = 3_000
+"""A frame larger than this is refused rather than ground for seconds: no tabletop has it.
+Grounding holds about eight n x n arrays of degrees: 0.5 GB and about a second at 3,000 objects
+on the CI machine, 1.4 GB and 5 s at 5,000, 5.6 GB and 20 s at 10,000."""
 
 _TYPE_NAME = re.compile(r"[A-Z][A-Za-z0-9]*\Z")
 _OBJECT_KEYS = frozenset({"id", "types", "position", "size"})

@@ -178,11 +178,11 @@ FRAMES = [
             {
                 "objects": [
                     {"id": f"o{i}", "types": {"Cup": 1}, "position": [i, 0, 0]}
-                    for i in range(100_000)
+                    for i in range(3_001)
                 ]
             }
         ),
-        "at most 10000 objects",
+        "at most 3000 objects",
     ),
 ]
 
