@@ -13,7 +13,8 @@ from dialogue.errors import (
     UnknownSceneError,
 )
 from dialogue.manager import DialogueManager
-from dialogue.memory import IN_MEMORY, MemorySettings, SceneMemory, Undone
+from dialogue.memory import SceneMemory, Undone
+from dialogue.memory_file import IN_MEMORY, MemorySettings
 from dialogue.script import ScriptResult, parse_script, play, read_script
 from dialogue.turn import Match, Subsumption, Turn, TurnEvent
 from dialogue.understanding import Request, understand

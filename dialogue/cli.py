@@ -24,7 +24,8 @@ from dialogue.chat import chat
 from dialogue.errors import DialogueError
 from dialogue.fuzzydl_export import write_knowledge_base
 from dialogue.manager import DialogueManager
-from dialogue.memory import IN_MEMORY, SceneMemory
+from dialogue.memory import SceneMemory
+from dialogue.memory_file import IN_MEMORY
 from dialogue.script import ScriptResult, play
 from dialogue.turn import Turn
 from grounding import (

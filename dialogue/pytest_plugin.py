@@ -16,7 +16,8 @@ from typing import Any
 import pytest
 
 from dialogue.manager import DialogueManager
-from dialogue.memory import IN_MEMORY, SceneMemory
+from dialogue.memory import SceneMemory
+from dialogue.memory_file import IN_MEMORY
 from dialogue.script import Failure, play
 
 SUFFIX = ".dialogue"

@@ -216,7 +216,7 @@ def test_an_older_memory_is_migrated_after_a_copy_is_kept(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """The migration path, exercised with a schema 3 that adds a column (test-only)."""
-    import dialogue.memory as store  # noqa: PLC0415
+    import dialogue.memory_file as store  # noqa: PLC0415
 
     path = tmp_path / "m.sqlite"
     taught(path).close()
