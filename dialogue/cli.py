@@ -135,6 +135,12 @@ class _Session:
         )
         for note in self.memory.overridden():
             print(f"scenechat: {note}", file=sys.stderr)
+        if self.memory.upgrade_backup is not None:
+            print(
+                f"scenechat: memory {memory_path} was upgraded for this version; the file as it"
+                f" was is kept as {self.memory.upgrade_backup}",
+                file=sys.stderr,
+            )
         self.manager = DialogueManager(
             self.memory,
             frame=percepts.frame,

@@ -77,6 +77,8 @@ class SceneMemory:
         self._snapshot: Hierarchy | None = None
         self.version = 0
         """Counts the changes made through this object, so observers can tell what changed."""
+        self.upgrade_backup: Path | None = None
+        """Where the file was copied before this open upgraded it to the current schema."""
         self._load()
 
     @classmethod
@@ -98,7 +100,7 @@ class SceneMemory:
         connection = connect(location)
         try:
             defaults = MemorySettings()
-            prepare(
+            backup = prepare(
                 connection,
                 location,
                 MemorySettings(
@@ -107,6 +109,7 @@ class SceneMemory:
                 ),
             )
             memory = cls(connection, location=location)
+            memory.upgrade_backup = backup
         except BaseException:
             connection.close()
             raise

@@ -21,6 +21,7 @@ migration puts each pair in the block of the later-learned of its two scenes.
 
 from __future__ import annotations
 
+import contextlib
 import sqlite3
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -158,24 +159,26 @@ def _identity(connection: sqlite3.Connection, location: str) -> tuple[int, int, 
     return int(application_id), int(version), int(tables)
 
 
-def prepare(connection: sqlite3.Connection, location: str, settings: MemorySettings) -> None:
-    """Create the schema in a new memory, or check an existing one without writing to it."""
+def prepare(connection: sqlite3.Connection, location: str, settings: MemorySettings) -> Path | None:
+    """Create the schema in a new memory, or check an existing one without writing to it
+    (unless it is of an older schema: then upgrade it). Returns the copy kept of an upgraded
+    memory, for the person to be told."""
     application_id, _, tables = _identity(connection, location)
     if tables == 0 and application_id == 0:
         _create(connection, settings)
-        return
+        return None
     _check_identity(connection, location)
     connection.execute("PRAGMA synchronous = FULL")
-    _migrate(connection, location)
+    return _migrate(connection, location)
 
 
-def _migrate(connection: sqlite3.Connection, location: str) -> None:
+def _migrate(connection: sqlite3.Connection, location: str) -> Path | None:
     """Upgrade an older memory to SCHEMA_VERSION, keeping a copy of it as it was."""
     _, version, _ = _identity(connection, location)
     if version >= SCHEMA_VERSION:
-        return
+        return None
     backup = Path(f"{location}.schema{version}.bak")
-    with sqlite3.connect(backup) as copy:
+    with contextlib.closing(sqlite3.connect(backup)) as copy:
         connection.backup(copy)
     with connection:
         connection.execute("BEGIN IMMEDIATE")
@@ -189,6 +192,7 @@ def _migrate(connection: sqlite3.Connection, location: str) -> None:
             "UPDATE meta SET value = ? WHERE key = 'schema_version'", (str(SCHEMA_VERSION),)
         )
         connection.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+    return backup
 
 
 def _check_identity(connection: sqlite3.Connection, location: str) -> None:

@@ -15,7 +15,7 @@ import pytest
 
 from dialogue import SceneMemory, Undone
 from reasoner import ClassTable, Shoulder, hierarchy_of
-from tests.conftest import DATA
+from tests.conftest import DATA, scenechat
 
 
 def exact(memory: SceneMemory) -> dict[tuple[str, str], float]:
@@ -77,3 +77,15 @@ def test_the_undo_history_written_by_schema_1_still_walks_back(schema1: Path) ->
     assert dict(reopened.hierarchy) == exact(reopened)
     assert reopened.undo() == Undone("learn", "gone")
     assert dict(reopened.hierarchy) == exact(reopened)
+
+
+def test_the_person_is_told_of_the_upgrade_and_where_the_old_file_is(schema1: Path) -> None:
+    result = scenechat("--memory", str(schema1), "--no-record", stdin="what do you know?\nquit\n")
+    assert result.returncode == 0, result.stderr
+    backup = schema1.with_name("memory.sqlite.schema1.bak")
+    assert f"was upgraded for this version; the file as it was is kept as {backup}" in (
+        result.stderr
+    )
+    assert "I know 4 scenes: Scene1, Scene2, desk and kitchen." in result.stdout
+    again = scenechat("--memory", str(schema1), "--no-record", stdin="quit\n")
+    assert "upgraded" not in again.stderr  # once only
