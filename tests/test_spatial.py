@@ -211,3 +211,32 @@ def test_objects_far_from_the_origin_still_stack_and_touch(x_m: float) -> None:
     assert relations["above"][0, 1] == 1.0
     assert relations["near"][0, 1] == 1.0
     assert relations["near"][0, 2] == 0.0
+
+
+@given(
+    st.floats(min_value=0.0, max_value=math.pi),
+    st.floats(min_value=0.0, max_value=math.pi),
+    st.floats(min_value=0.05, max_value=2.0),
+    yaws,
+)
+def test_every_direction_falls_as_the_offset_turns_away_from_it(
+    first: float, second: float, distance_m: float, yaw: float
+) -> None:
+    """For each directional relation: the further the target's bearing from the relation's
+    direction (as the observer sees it), the lower the degree; the fast path agrees."""
+    nearer, further = sorted((first, second))
+    for word, heading in (("right_of", 0.0), ("behind", math.pi / 2), ("left_of", math.pi)):
+        degrees = []
+        for turn in (nearer, further):
+            bearing = yaw + heading + turn  # table frame: the observer's directions turned by yaw
+            xyz = np.array(
+                [
+                    [0.0, 0.0, 0.0],
+                    [distance_m * math.cos(bearing), distance_m * math.sin(bearing), 0.0],
+                ]
+            )
+            alone = directional_degrees(xyz, word, yaw_rad=yaw)[0, 1]
+            together = spatial_relations(xyz, np.full((2, 3), 0.05), yaw_rad=yaw)[word][0, 1]
+            assert together == pytest.approx(alone, abs=1e-9)
+            degrees.append(alone)
+        assert degrees[0] >= degrees[1] - 1e-9, word
