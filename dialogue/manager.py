@@ -3,46 +3,46 @@
 The manager is the small core every front end drives (the chat, the script runner, tests).
 It never prints and never touches the recording: observers registered with `observe` see each
 finished turn, and an observer that fails is reported once and then left out, so a broken
-recording cannot break a conversation.
+recording cannot break a conversation. The intents about the table (describe, locate, the demo
+table's edits, "which one?") are in table_intents.py; those about learned scenes are here.
 """
 
 from __future__ import annotations
 
 import os
-import re
 import sys
 import time
 import traceback
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 import numpy.typing as npt
 
-from dialogue import replies, table_talk
+from dialogue import replies
 from dialogue.choice import Choice
 from dialogue.errors import SceneNameError, UnknownSceneError
 from dialogue.explanations import explanation, what_is_missing
 from dialogue.memory import SceneMemory
 from dialogue.names import match_name
+from dialogue.pending import Pending
+from dialogue.table_intents import TableIntents
 from dialogue.turn import Edges, Match, Subsumption, Turn, TurnEvent
 from dialogue.understanding import (
     MAX_NAME_CHARS,
     MAX_UTTERANCE_CHARS,
     Request,
     clean_name,
+    strip_article,
     understand,
 )
 from grounding import (
     Frame,
     GroundedScene,
-    Resolution,
     demo_frame,
     ground,
-    resolve,
 )
-from grounding.editing import STEP_M, with_moved, with_object, without
-from grounding.referring import DEFAULT_SYNONYMS, RELATION_PHRASES
+from grounding.referring import DEFAULT_SYNONYMS
 from reasoner import (
     ClassTable,
     GeneralisationError,
@@ -64,7 +64,7 @@ LIST_RELATIONS = 12
 """...and the strongest this many relations; the JSON `hierarchy` key has every pair."""
 
 
-class DialogueManager:
+class DialogueManager(TableIntents):
     """Turns utterances into turns; holds the current percepts and the memory."""
 
     def __init__(
@@ -143,7 +143,7 @@ class DialogueManager:
         if pending is not None and request.intent in ("yes", "no"):
             return self._settle(utterance, pending, accept=request.intent == "yes")
         if pending is not None and pending.kind == "name" and request.intent == "unknown":
-            return self._teach_as(utterance, clean_name(_strip_article(utterance)))
+            return self._teach_as(utterance, clean_name(strip_article(utterance)))
         if request.corrected is not None and request.intent in CONFIRM_WHEN_GUESSED:
             self._pending = Pending("utterance", request.corrected, self.world.individual)
             reply = f"Did you mean \u201c{request.corrected}\u201d? (yes/no)"
@@ -168,17 +168,6 @@ class DialogueManager:
             utterance,
             "unknown",
             "I did not understand that. Say 'help' to hear what I understand.",
-        )
-
-    def _on_edit(self, utterance: str, request: Request) -> Turn:
-        scene = request.argument or ""
-        self.set_frame(demo_frame(scene))
-        return self._turn(
-            utterance,
-            "edit",
-            f"The demo table now shows the paper's scene {scene}: "
-            f"{replies.features_text(list(self.world.individual.items())) or 'no features'}.",
-            scene=self.world.individual,
         )
 
     def _on_teach(self, utterance: str, request: Request) -> Turn:
@@ -232,23 +221,6 @@ class DialogueManager:
             f"{replies.dropped_text(self.memory.scene_class(name), widened)}. Say yes or no."
         )
         return self._turn(utterance, "clarify", reply, scene=individual)
-
-    def _chose(self, utterance: str, request: Request, choice: Choice) -> Turn | None:
-        """The original question answered about the object picked, or None: a new utterance."""
-        if request.intent == "no":
-            return self._turn(utterance, "clarify", "All right.")
-        fitting = choice.fitting(utterance, world=self.world, synonyms=self.synonyms)
-        if not fitting:
-            return None
-        if len(fitting) > 1:
-            self._choice = replace(choice, offered=fitting)
-            reply = f"That fits {replies.joined(list(fitting))} alike: which one?"
-            return self._turn(utterance, "clarify", reply)
-        self._chosen = (choice.phrase, fitting[0])
-        try:
-            return replace(self._answer(choice.utterance), user=utterance)
-        finally:
-            self._chosen = None
 
     def _settle(self, utterance: str, pending: Pending, *, accept: bool) -> Turn:
         name, example = pending.name, pending.example
@@ -365,137 +337,6 @@ class DialogueManager:
                 return self._turn(utterance, "clarify", reply)
             return self._turn(utterance, "forget", self._unknown_name_reply(name))
         return self._turn(utterance, "forget", f"I forgot {stored!r}.")
-
-    # -- the table: describe and locate ----------------------------------------------------
-    def _on_describe(self, utterance: str, _: Request) -> Turn:
-        reply = table_talk.description(self.world)
-        return self._turn(utterance, "describe", reply, scene=self.world.individual)
-
-    def _referred(self, utterance: str, intent: str, phrase: str) -> tuple[str, float] | Turn:
-        """The object a phrase refers to with its degree, or the turn that asks or says why not."""
-        found = resolve(self.world, phrase, synonyms=self.synonyms)
-        if self._chosen is not None and self._chosen[0] == phrase:
-            chosen = [c for c in found.candidates if c[0] == self._chosen[1]]
-            if chosen:
-                return chosen[0]
-        if not found.candidates:
-            return self._not_found(utterance, intent, phrase, found)
-        if found.ambiguous:
-            return self._which(utterance, phrase, found)
-        return found.candidates[0]
-
-    def _not_found(self, utterance: str, intent: str, phrase: str, found: Resolution) -> Turn:
-        if found.unknown_word is None:
-            return self._turn(utterance, intent, f"I see no {_strip_article(phrase)} here.")
-        if not found.unknown_word:
-            reply = "Which object? Name it by its id or type, as in 'where is the cup?'."
-            return self._turn(utterance, intent, reply)
-        reply = f"I don't know what {found.unknown_word!r} is."
-        if found.suggestion is None:
-            reply = reply[:-1] + ": no object on the table has that id or type."
-        else:
-            said = re.sub(
-                rf"\b{re.escape(found.unknown_word)}\b",
-                found.suggestion.lower(),
-                utterance,
-                count=1,
-                flags=re.IGNORECASE,
-            )
-            self._pending = Pending("utterance", said, self.world.individual)
-            reply += f" Did you mean {found.suggestion!r}? (yes/no)"
-        return self._turn(utterance, intent, reply)
-
-    def _on_locate(self, utterance: str, request: Request) -> Turn:
-        phrase = request.name or ""
-        found = resolve(self.world, phrase, synonyms=self.synonyms)
-        if found.plural and len(found.candidates) > 1:  # all of them, not one to choose
-            if request.argument:  # "what is near the books?": near any of them
-                reply = table_talk.related(
-                    self.world, request.argument, found.candidates, said=phrase
-                )
-            else:  # "where are the cups?"
-                reply = table_talk.locations(self.world, found.candidates, phrase=phrase)
-            return self._turn(utterance, "locate", reply)
-        referred = self._referred(utterance, "locate", phrase)
-        if isinstance(referred, Turn):
-            return referred
-        object_id, degree = referred
-        if request.argument:
-            reply = table_talk.related(self.world, request.argument, [referred], said=object_id)
-        else:
-            reply = table_talk.location(self.world, object_id, degree=degree, phrase=phrase)
-        return self._turn(utterance, "locate", reply)
-
-    # -- the demo table as a simulator ---------------------------------------------------
-    def _editable(self) -> bool:
-        return self.world.frame.source.startswith(("demo", "the demo table"))
-
-    def _not_editable(self, utterance: str) -> Turn:
-        return self._turn(
-            utterance,
-            "edit",
-            "I can only change the demo table; these percepts come from "
-            f"{self.world.frame.source}.",
-        )
-
-    def _on_put(self, utterance: str, request: Request) -> Turn:
-        if not self._editable():
-            return self._not_editable(utterance)
-        word = request.name or ""
-        type_name = self.synonyms.get(word.casefold(), word.rstrip("s").capitalize())
-        relation = landmark = None
-        if request.argument and request.landmark:
-            relation = dict(RELATION_PHRASES).get(
-                request.argument.casefold().replace("on top of", "on"), "near"
-            )
-            referred = self._referred(utterance, "edit", request.landmark)
-            if isinstance(referred, Turn):
-                return referred
-            landmark = referred[0]
-        frame, new = with_object(self.world.frame, type_name, relation=relation, landmark=landmark)
-        self.set_frame(frame)
-        where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
-        return self._edited(utterance, f"I put a {type_name.lower()} ({new}){where}.")
-
-    def _edit_target(self, utterance: str, phrase: str) -> str | Turn:
-        """The demo-table object a move or removal is about, or the turn that says why not."""
-        if not self._editable():
-            return self._not_editable(utterance)
-        referred = self._referred(utterance, "edit", phrase)
-        return referred if isinstance(referred, Turn) else referred[0]
-
-    def _on_move(self, utterance: str, request: Request) -> Turn:
-        object_id = self._edit_target(utterance, request.name or "")
-        if isinstance(object_id, Turn):
-            return object_id
-        direction = {"backwards": "back"}.get(request.argument or "", request.argument or "left")
-        distance = int(request.landmark) / 100 if request.landmark else STEP_M
-        self.set_frame(with_moved(self.world.frame, object_id, direction, distance_m=distance))
-        return self._edited(
-            utterance, f"I moved {object_id} {direction} by {distance * 100:.0f} cm."
-        )
-
-    def _on_remove(self, utterance: str, request: Request) -> Turn:
-        object_id = self._edit_target(utterance, request.name or "")
-        if isinstance(object_id, Turn):
-            return object_id
-        self.set_frame(without(self.world.frame, object_id))
-        return self._edited(utterance, f"I took {object_id} away.")
-
-    def _edited(self, utterance: str, done: str) -> Turn:
-        features = replies.features_text(list(self.world.individual.items())) or "no features"
-        return self._turn(
-            utterance,
-            "edit",
-            f"{done} The table now gives {features}.",
-            scene=self.world.individual,
-        )
-
-    def _which(self, utterance: str, phrase: str, found: Resolution) -> Turn:
-        offered = found.candidates[:3]
-        self._choice = Choice(utterance, phrase, tuple(i for i, _ in offered))
-        options = replies.alternatives([f"{i} ({replies.degree_text(d)})" for i, d in offered])
-        return self._turn(utterance, "clarify", f"Which one do you mean: {options}?")
 
     # -- similarity and explanations -----------------------------------------------------
     def _on_similarity(self, utterance: str, request: Request) -> Turn:
@@ -689,21 +530,6 @@ class DialogueManager:
             except Exception as error:  # noqa: BLE001 - an observer must never end a conversation
                 self._observers.remove(observer)
                 print(f"scenechat: an observer failed and was turned off: {error}", file=sys.stderr)
-
-
-@dataclass(frozen=True, slots=True)
-class Pending:
-    """A question the robot asked: widen `name` with `example`, forget `name`, or name it."""
-
-    kind: str
-    name: str
-    example: SceneIndividual
-
-
-def _strip_article(text: str) -> str:
-    return re.sub(
-        r"^(?:it'?s|it is|that'?s|this is)?\s*(?:a|an|the)\s+", "", text.strip(), flags=re.I
-    )
 
 
 def _checked_name(name: str) -> str:

@@ -210,3 +210,10 @@ def _matched(utterance: str) -> Request:
         landmark = groups.get("landmark")
         return Request(intent, name=name, argument=argument, landmark=landmark)
     return Request("unknown")
+
+
+def strip_article(text: str) -> str:
+    """`reading desk` from `this is a reading desk` or `the reading desk`."""
+    return re.sub(
+        r"^(?:it'?s|it is|that'?s|this is)?\s*(?:a|an|the)\s+", "", text.strip(), flags=re.I
+    )

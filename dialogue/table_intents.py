@@ -1,0 +1,201 @@
+"""The table intents: describe, locate, the demo table's edits, and "which one do you mean?".
+
+A part of the dialogue manager kept apart because it talks about the percepts rather than the
+memory: it reads `world` and may replace it (the demo table is the paper's simulator, in
+words), and it never touches learned scenes. `DialogueManager` provides the state and `_turn`.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+
+from dialogue import replies, table_talk
+from dialogue.choice import Choice
+from dialogue.pending import Pending
+from dialogue.turn import Turn
+from dialogue.understanding import Request, strip_article
+from grounding import Frame, GroundedScene, Resolution, demo_frame, resolve
+from grounding.editing import STEP_M, with_moved, with_object, without
+from grounding.referring import RELATION_PHRASES
+from reasoner import SceneIndividual
+
+
+class TableIntents:
+    """Intent handlers about the table, mixed into `DialogueManager`."""
+
+    world: GroundedScene
+    synonyms: dict[str, str]
+    _pending: Pending | None
+    _choice: Choice | None
+    _chosen: tuple[str, str] | None  # (phrase, object id) while a question is re-answered
+
+    def set_frame(self, frame: Frame) -> None:
+        raise NotImplementedError  # the manager's
+
+    def _answer(self, utterance: str) -> Turn:
+        raise NotImplementedError  # the manager's
+
+    def _turn(
+        self, user: str, intent: str, reply: str, *, scene: SceneIndividual | None = None
+    ) -> Turn:
+        raise NotImplementedError  # the manager's
+
+    def _on_edit(self, utterance: str, request: Request) -> Turn:
+        scene = request.argument or ""
+        self.set_frame(demo_frame(scene))
+        return self._turn(
+            utterance,
+            "edit",
+            f"The demo table now shows the paper's scene {scene}: "
+            f"{replies.features_text(list(self.world.individual.items())) or 'no features'}.",
+            scene=self.world.individual,
+        )
+
+    def _chose(self, utterance: str, request: Request, choice: Choice) -> Turn | None:
+        """The original question answered about the object picked, or None: a new utterance."""
+        if request.intent == "no":
+            return self._turn(utterance, "clarify", "All right.")
+        fitting = choice.fitting(utterance, world=self.world, synonyms=self.synonyms)
+        if not fitting:
+            return None
+        if len(fitting) > 1:
+            self._choice = replace(choice, offered=fitting)
+            reply = f"That fits {replies.joined(list(fitting))} alike: which one?"
+            return self._turn(utterance, "clarify", reply)
+        self._chosen = (choice.phrase, fitting[0])
+        try:
+            return replace(self._answer(choice.utterance), user=utterance)
+        finally:
+            self._chosen = None
+
+    # -- describe and locate ----------------------------------------------------
+    def _on_describe(self, utterance: str, _: Request) -> Turn:
+        reply = table_talk.description(self.world)
+        return self._turn(utterance, "describe", reply, scene=self.world.individual)
+
+    def _referred(self, utterance: str, intent: str, phrase: str) -> tuple[str, float] | Turn:
+        """The object a phrase refers to with its degree, or the turn that asks or says why not."""
+        found = resolve(self.world, phrase, synonyms=self.synonyms)
+        if self._chosen is not None and self._chosen[0] == phrase:
+            chosen = [c for c in found.candidates if c[0] == self._chosen[1]]
+            if chosen:
+                return chosen[0]
+        if not found.candidates:
+            return self._not_found(utterance, intent, phrase, found)
+        if found.ambiguous:
+            return self._which(utterance, phrase, found)
+        return found.candidates[0]
+
+    def _not_found(self, utterance: str, intent: str, phrase: str, found: Resolution) -> Turn:
+        if found.unknown_word is None:
+            return self._turn(utterance, intent, f"I see no {strip_article(phrase)} here.")
+        if not found.unknown_word:
+            reply = "Which object? Name it by its id or type, as in 'where is the cup?'."
+            return self._turn(utterance, intent, reply)
+        reply = f"I don't know what {found.unknown_word!r} is."
+        if found.suggestion is None:
+            reply = reply[:-1] + ": no object on the table has that id or type."
+        else:
+            said = re.sub(
+                rf"\b{re.escape(found.unknown_word)}\b",
+                found.suggestion.lower(),
+                utterance,
+                count=1,
+                flags=re.IGNORECASE,
+            )
+            self._pending = Pending("utterance", said, self.world.individual)
+            reply += f" Did you mean {found.suggestion!r}? (yes/no)"
+        return self._turn(utterance, intent, reply)
+
+    def _on_locate(self, utterance: str, request: Request) -> Turn:
+        phrase = request.name or ""
+        found = resolve(self.world, phrase, synonyms=self.synonyms)
+        if found.plural and len(found.candidates) > 1:  # all of them, not one to choose
+            if request.argument:  # "what is near the books?": near any of them
+                reply = table_talk.related(
+                    self.world, request.argument, found.candidates, said=phrase
+                )
+            else:  # "where are the cups?"
+                reply = table_talk.locations(self.world, found.candidates, phrase=phrase)
+            return self._turn(utterance, "locate", reply)
+        referred = self._referred(utterance, "locate", phrase)
+        if isinstance(referred, Turn):
+            return referred
+        object_id, degree = referred
+        if request.argument:
+            reply = table_talk.related(self.world, request.argument, [referred], said=object_id)
+        else:
+            reply = table_talk.location(self.world, object_id, degree=degree, phrase=phrase)
+        return self._turn(utterance, "locate", reply)
+
+    # -- the demo table as a simulator ---------------------------------------------------
+    def _editable(self) -> bool:
+        return self.world.frame.source.startswith(("demo", "the demo table"))
+
+    def _not_editable(self, utterance: str) -> Turn:
+        return self._turn(
+            utterance,
+            "edit",
+            "I can only change the demo table; these percepts come from "
+            f"{self.world.frame.source}.",
+        )
+
+    def _on_put(self, utterance: str, request: Request) -> Turn:
+        if not self._editable():
+            return self._not_editable(utterance)
+        word = request.name or ""
+        type_name = self.synonyms.get(word.casefold(), word.rstrip("s").capitalize())
+        relation = landmark = None
+        if request.argument and request.landmark:
+            relation = dict(RELATION_PHRASES).get(
+                request.argument.casefold().replace("on top of", "on"), "near"
+            )
+            referred = self._referred(utterance, "edit", request.landmark)
+            if isinstance(referred, Turn):
+                return referred
+            landmark = referred[0]
+        frame, new = with_object(self.world.frame, type_name, relation=relation, landmark=landmark)
+        self.set_frame(frame)
+        where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
+        return self._edited(utterance, f"I put a {type_name.lower()} ({new}){where}.")
+
+    def _edit_target(self, utterance: str, phrase: str) -> str | Turn:
+        """The demo-table object a move or removal is about, or the turn that says why not."""
+        if not self._editable():
+            return self._not_editable(utterance)
+        referred = self._referred(utterance, "edit", phrase)
+        return referred if isinstance(referred, Turn) else referred[0]
+
+    def _on_move(self, utterance: str, request: Request) -> Turn:
+        object_id = self._edit_target(utterance, request.name or "")
+        if isinstance(object_id, Turn):
+            return object_id
+        direction = {"backwards": "back"}.get(request.argument or "", request.argument or "left")
+        distance = int(request.landmark) / 100 if request.landmark else STEP_M
+        self.set_frame(with_moved(self.world.frame, object_id, direction, distance_m=distance))
+        return self._edited(
+            utterance, f"I moved {object_id} {direction} by {distance * 100:.0f} cm."
+        )
+
+    def _on_remove(self, utterance: str, request: Request) -> Turn:
+        object_id = self._edit_target(utterance, request.name or "")
+        if isinstance(object_id, Turn):
+            return object_id
+        self.set_frame(without(self.world.frame, object_id))
+        return self._edited(utterance, f"I took {object_id} away.")
+
+    def _edited(self, utterance: str, done: str) -> Turn:
+        features = replies.features_text(list(self.world.individual.items())) or "no features"
+        return self._turn(
+            utterance,
+            "edit",
+            f"{done} The table now gives {features}.",
+            scene=self.world.individual,
+        )
+
+    def _which(self, utterance: str, phrase: str, found: Resolution) -> Turn:
+        offered = found.candidates[:3]
+        self._choice = Choice(utterance, phrase, tuple(i for i, _ in offered))
+        options = replies.alternatives([f"{i} ({replies.degree_text(d)})" for i, d in offered])
+        return self._turn(utterance, "clarify", f"Which one do you mean: {options}?")
