@@ -85,7 +85,8 @@ HELP = """I understand:
   forget NAME / rename NAME to NEW       forget or rename a scene
   undo                                   take back the last change (teach, forget, rename)
   show scene 1 / 2 / 3                   switch the demo table to one of the paper's scenes
-  put a cup right of the book / move the book left / remove the cup   change the demo table
+  put a cup right of the book / move the book left / move the cup next to D / remove the cup
+                                         change the demo table
   help / quit                            this text / end the conversation
 I ask when I am not sure what you mean; answer yes or no, with a name, or, when I ask which
 object you mean, with its id (C2), its place (the second) or more words (the one near D)."""

@@ -16,7 +16,7 @@ from dialogue.pending import Pending
 from dialogue.turn import Turn
 from dialogue.understanding import Request, strip_article
 from grounding import Frame, GroundedScene, Resolution, demo_frame, resolve
-from grounding.editing import STEP_M, with_moved, with_object, without
+from grounding.editing import STEP_M, with_moved, with_object, with_placed, without
 from grounding.referring import RELATION_PHRASES
 from reasoner import SceneIndividual
 
@@ -176,6 +176,28 @@ class TableIntents:
         self.set_frame(with_moved(self.world.frame, object_id, direction, distance_m=distance))
         return self._edited(
             utterance, f"I moved {object_id} {direction} by {distance * 100:.0f} cm."
+        )
+
+    def _on_move_to(self, utterance: str, request: Request) -> Turn:
+        object_id = self._edit_target(utterance, request.name or "")
+        if isinstance(object_id, Turn):
+            return object_id
+        words = (request.argument or "near").casefold()
+        relation = dict(RELATION_PHRASES).get(
+            words.replace("on top of", "on").replace("onto", "on")
+        )
+        referred = self._referred(utterance, "edit", request.landmark or "")
+        if isinstance(referred, Turn):
+            return referred
+        landmark = referred[0]
+        if landmark == object_id:
+            return self._turn(utterance, "edit", f"I cannot put {object_id} {words} itself.")
+        relation = relation or "near"
+        self.set_frame(
+            with_placed(self.world.frame, object_id, relation=relation, landmark=landmark)
+        )
+        return self._edited(
+            utterance, f"I moved {object_id} {relation.replace('_', ' ')} {landmark}."
         )
 
     def _on_remove(self, utterance: str, request: Request) -> Turn:

@@ -53,6 +53,12 @@ _PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
             r"(?P<argument>s?\s*[1-3]|one|two|three)",
         ),
         (
+            "move_to",  # an object already on the table, to a place by another one
+            r"(?:move|put|place|set)\s+(?!(?:a|an|another|one more)\s)(?P<name>.+?)\s+"
+            r"(?P<argument>to the right of|right of|to the left of|left of|in front of|behind"
+            r"|on top of|onto|on|near|next to|beside)\s+(?P<landmark>.+)",
+        ),
+        (
             "put",
             r"(?:put|place|add|set)\s+(?:a|an|another|one more)?\s*(?P<name>[a-z]+)"
             r"(?:\s+(?P<argument>to the right of|right of|to the left of|left of|in front of"
@@ -202,7 +208,14 @@ def _matched(utterance: str) -> Request:
         groups = match.groupdict()
         name = clean_name(groups["name"]) if groups.get("name") else None
         argument = groups.get("argument")
-        if argument is not None and intent in ("rename", "similarity", "locate", "put", "move"):
+        if argument is not None and intent in (
+            "rename",
+            "similarity",
+            "locate",
+            "put",
+            "move",
+            "move_to",
+        ):
             argument = clean_name(argument)
         elif argument is not None:
             digits = argument.lower().replace("s", "").strip()

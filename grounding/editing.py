@@ -70,16 +70,9 @@ def with_object(
     """The table with one more object of `type_name`, `relation` of `landmark` (or in front)."""
     objects = _placed(frame)
     size = SIZES_M.get(type_name, DEFAULT_SIZE_M)
-    by_id = {o.id: o for o in objects}
     if landmark is not None and relation is not None:
-        base = by_id[landmark]
-        x, y, z = base.position_in_table_m or (0.0, 0.4, 0.0)
-        if relation == "above":
-            position = (x, y, z + base.size_m[2] / 2 + size[2] / 2)
-        else:
-            dx, dy, _ = DIRECTIONS.get(relation, DIRECTIONS["near"])
-            reach = STEP_M + max(base.size_m[:2]) / 2 + max(size[:2]) / 2
-            position = (x + dx * reach, y + dy * reach, size[2] / 2)
+        base = next(o for o in objects if o.id == landmark)
+        position = _beside(base, size, relation)
     else:
         position = (0.0, 0.25, size[2] / 2)
     object_id = new_id(frame, type_name)
@@ -87,6 +80,32 @@ def with_object(
         id=object_id, types=((type_name, 1.0),), position_in_table_m=position, size_m=size
     )
     return _edited(frame, (*objects, added)), object_id
+
+
+def with_placed(frame: Frame, object_id: str, *, relation: str, landmark: str) -> Frame:
+    """The table with `object_id` moved to stand `relation` of `landmark` (on it, for above)."""
+    objects = _placed(frame)
+    base = next(o for o in objects if o.id == landmark)
+    return _edited(
+        frame,
+        tuple(
+            replace(o, position_in_table_m=_beside(base, o.size_m, relation))
+            if o.id == object_id
+            else o
+            for o in objects
+        ),
+    )
+
+
+def _beside(base: PerceivedObject, size_m: Vector3, relation: str) -> Vector3:
+    """Where an object of `size_m` stands `relation` of `base`: resting on it for above, else a
+    step away in that direction (diagonally behind-right for near), on the table."""
+    x, y, z = base.position_in_table_m or (0.0, 0.4, 0.0)
+    if relation == "above":
+        return (x, y, z + base.size_m[2] / 2 + size_m[2] / 2)
+    dx, dy, _ = DIRECTIONS.get(relation, DIRECTIONS["near"])
+    reach = STEP_M + max(base.size_m[:2]) / 2 + max(size_m[:2]) / 2
+    return (x + dx * reach, y + dy * reach, size_m[2] / 2)
 
 
 def with_moved(
