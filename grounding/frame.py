@@ -20,6 +20,8 @@ from grounding.vocabulary import RELATION_LABELS
 DEFAULT_SIZE_M: tuple[float, float, float] = (0.1, 0.1, 0.1)
 """Extents assumed for an object whose frame gives no `size`: a 10 cm cube."""
 
+FACING_MIN_M = 0.01
+"""An observer this close to the objects' centre (horizontally) faces no particular way."""
 MAX_OBJECTS = 3_000
 """A frame larger than this is refused rather than ground for seconds: no tabletop has it.
 Grounding holds about eight n x n arrays of degrees: 0.5 GB and about a second at 3,000 objects
@@ -29,7 +31,7 @@ _TYPE_NAME = re.compile(r"[A-Z][A-Za-z0-9]*\Z")
 _OBJECT_KEYS = frozenset({"id", "types", "position", "size"})
 _RELATION_KEYS = frozenset({"relation", "reference", "target", "degree"})
 _FRAME_KEYS = frozenset({"objects", "relations", "observer"})
-_OBSERVER_KEYS = frozenset({"yaw_deg"})
+_OBSERVER_KEYS = frozenset({"yaw_deg", "position"})
 
 Vector3 = tuple[float, float, float]
 
@@ -69,7 +71,8 @@ class Frame:
     relations: tuple[GivenRelation, ...] | None
     source: str
     observer_yaw_rad: float = 0.0
-    """Whose left and right: 0 is the robot's view; pi is someone facing it across the table."""
+    """Whose left and right: 0 is the robot's view; pi is someone facing it across the table.
+    From `observer.yaw_deg`, or from `observer.position` (facing the objects' centre)."""
 
     def object_ids(self) -> tuple[str, ...]:
         return tuple(o.id for o in self.objects)
@@ -119,19 +122,60 @@ def parse_frame(data: object, *, source: str) -> Frame:
     relations = None
     if "relations" in data:
         relations = _relations(data["relations"], where, {o.id for o in objects})
-    yaw = _observer_yaw(data["observer"], where) if "observer" in data else 0.0
+    yaw = _observer_yaw(data["observer"], where, objects) if "observer" in data else 0.0
     return Frame(objects=objects, relations=relations, source=source, observer_yaw_rad=yaw)
 
 
-def _observer_yaw(value: object, where: _Where) -> float:
-    """The observer's turn about +z, from `{"yaw_deg": degrees}` (counter-clockwise)."""
+def _observer_yaw(value: object, where: _Where, objects: tuple[PerceivedObject, ...]) -> float:
+    """The observer's turn about +z (counter-clockwise, 0 facing +y as the robot does): given
+    as `yaw_deg`, or found from where they stand (`position`), facing the objects' centre.
+
+    One facing for the whole table, not one line of sight per object, keeps the converses
+    exact (left_of(t, r) is right_of(r, t) only if both are read along the same axes).
+    """
     if not isinstance(value, Mapping):
         raise where.error("observer", 'an object such as {"yaw_deg": 180}', value)
     _check_keys(value, _OBSERVER_KEYS, where, "observer")
-    yaw = _number(value.get("yaw_deg"))
-    if yaw is None:
-        raise where.error("observer.yaw_deg", "a number of degrees", value.get("yaw_deg"))
-    return math.radians(yaw)
+    standing = _observer_position(value["position"], where) if "position" in value else None
+    if "yaw_deg" in value:
+        yaw = _number(value["yaw_deg"])
+        if yaw is None:
+            raise where.error("observer.yaw_deg", "a number of degrees", value["yaw_deg"])
+        return math.radians(yaw)
+    if standing is None:
+        raise where.error(
+            "observer",
+            '"yaw_deg" (where the observer faces) or "position" (where they stand)',
+            value,
+        )
+    return _facing(standing, objects, where)
+
+
+def _observer_position(value: object, where: _Where) -> Vector3:
+    if isinstance(value, list | tuple) and len(value) == 3:
+        numbers = [_number(v) for v in value]
+        if None not in numbers:
+            x, y, z = (float(n or 0.0) for n in numbers)
+            return (x, y, z)
+    raise where.error("observer.position", "three numbers [x, y, z] in metres", value)
+
+
+def _facing(standing: Vector3, objects: tuple[PerceivedObject, ...], where: _Where) -> float:
+    """The yaw of the horizontal direction from `standing` to the objects' centre."""
+    placed = [o.position_in_table_m for o in objects if o.position_in_table_m is not None]
+    if not placed:
+        return 0.0  # relations given outright: no geometry to take a viewpoint on
+    centre_x = math.fsum(p[0] for p in placed) / len(placed)
+    centre_y = math.fsum(p[1] for p in placed) / len(placed)
+    forward_x, forward_y = centre_x - standing[0], centre_y - standing[1]
+    if math.hypot(forward_x, forward_y) < FACING_MIN_M:
+        raise where.error(
+            "observer.position",
+            "a place away from the middle of the objects (there the observer has no left and"
+            " right)",
+            list(standing),
+        )
+    return math.atan2(0.0 - forward_x, forward_y)  # 0.0 - x: no -0.0, so facing -y is pi
 
 
 def _refuse_constant(name: str) -> float:

@@ -169,6 +169,36 @@ FRAMES = [
         "relations not a list", "frame", objects(GOOD, relations={}), "relations: expected a list"
     ),
     Case("invalid UTF-8", "frame", b'{"objects": [{"id": "\xff"}]}', "not UTF-8"),
+    Case(
+        "observer not an object",
+        "frame",
+        frame_text({"objects": [GOOD], "observer": 180}),
+        'observer: expected an object such as {"yaw_deg": 180}',
+    ),
+    Case(
+        "observer with neither facing nor place",
+        "frame",
+        frame_text({"objects": [GOOD], "observer": {}}),
+        'observer: expected "yaw_deg" (where the observer faces) or "position"',
+    ),
+    Case(
+        "observer yaw not a number",
+        "frame",
+        frame_text({"objects": [GOOD], "observer": {"yaw_deg": "left"}}),
+        "observer.yaw_deg: expected a number of degrees",
+    ),
+    Case(
+        "observer position of two numbers",
+        "frame",
+        frame_text({"objects": [GOOD], "observer": {"position": [1, 2]}}),
+        "observer.position: expected three numbers [x, y, z] in metres",
+    ),
+    Case(
+        "observer in the middle of the objects",
+        "frame",
+        frame_text({"objects": [GOOD], "observer": {"position": [0.0, 0.4, 1.5]}}),
+        "observer.position: expected a place away from the middle of the objects",
+    ),
     Case("a directory", "frame", str, "is a directory"),
     Case("no such file", "frame", lambda folder: str(folder / "missing.json"), "no such file"),
     Case(

@@ -240,3 +240,45 @@ def test_every_direction_falls_as_the_offset_turns_away_from_it(
             assert together == pytest.approx(alone, abs=1e-9)
             degrees.append(alone)
         assert degrees[0] >= degrees[1] - 1e-9, word
+
+
+def test_an_observer_standing_across_the_table_sees_what_one_turned_round_sees() -> None:
+    objects = [
+        {"id": "A", "types": {"Book": 1.0}, "position": [0.0, 0.4, 0.0]},
+        {"id": "C", "types": {"Cup": 1.0}, "position": [0.3, 0.4, 0.0]},
+    ]
+    standing = parse_frame(
+        {"objects": objects, "observer": {"position": [0.15, 1.2, 1.5]}}, source="t"
+    )
+    turned = parse_frame({"objects": objects, "observer": {"yaw_deg": 180}}, source="t")
+    assert standing.observer_yaw_rad == pytest.approx(math.pi)  # facing -y, towards the robot
+    assert dict(ground(standing).individual) == pytest.approx(dict(ground(turned).individual))
+
+
+def test_an_observer_at_the_robots_right_has_the_far_side_on_their_right() -> None:
+    """Standing at +x and facing -x (the objects), their right hand points to +y (away from
+    the robot): of two objects one behind the other, the farther is right of the nearer."""
+    frame = parse_frame(
+        {
+            "objects": [
+                {"id": "N", "types": {"Cup": 1.0}, "position": [0.0, 0.4, 0.0]},
+                {"id": "F", "types": {"Book": 1.0}, "position": [0.0, 0.7, 0.0]},
+            ],
+            "observer": {"position": [1.0, 0.55, 1.2]},
+        },
+        source="t",
+    )
+    assert frame.observer_yaw_rad == pytest.approx(math.pi / 2)
+    features = dict(ground(frame).individual)
+    assert features["hasBookRight"] == pytest.approx(1.0)  # F right of N
+    assert features["hasCupLeft"] == pytest.approx(1.0)  # N left of F
+    assert "hasBookBehind" not in features  # across their line of sight, not along it
+
+
+def test_a_given_facing_wins_over_where_the_observer_stands() -> None:
+    objects = [{"id": "A", "types": {"Cup": 1.0}, "position": [0.0, 0.4, 0.0]}]
+    frame = parse_frame(
+        {"objects": objects, "observer": {"position": [0.0, 1.0, 1.0], "yaw_deg": 90}},
+        source="t",
+    )
+    assert frame.observer_yaw_rad == pytest.approx(math.pi / 2)
