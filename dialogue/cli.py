@@ -304,7 +304,12 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"scenechat {_version()}")
     commands = parser.add_subparsers(dest="command", required=True)
     shared = argparse.ArgumentParser(add_help=False)
-    shared.add_argument("--percepts", metavar="PATH", help="a JSON frame file, or - for stdin")
+    shared.add_argument(
+        "--percepts",
+        metavar="PATH",
+        help="a JSON frame file (.json), a JSON Lines stream of frames (.jsonl, followed as it"
+        " grows), or - for a stream on standard input (default: the demo table)",
+    )
     shared.add_argument(
         "--memory",
         metavar="PATH",
