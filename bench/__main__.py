@@ -19,12 +19,12 @@ def main() -> int:
     parser.add_argument(
         "--only",
         nargs="+",
-        choices=["scale", "m1", "reference", "recording", "latency"],
+        choices=["scale", "m1", "reference", "recording", "latency", "session"],
         help="run only these groups",
     )
     parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
     options = parser.parse_args()
-    groups = options.only or ["scale", "m1", "reference", "recording", "latency"]
+    groups = options.only or ["scale", "m1", "reference", "recording", "latency", "session"]
     report: dict[str, Any] = {
         "machine": {
             "python": sys.version.split()[0],
@@ -51,6 +51,12 @@ def main() -> int:
         from bench import latency  # noqa: PLC0415
 
         report["latency"] = latency.run(scenes=100 if options.quick else 1000)
+    if "session" in groups:
+        from bench import session  # noqa: PLC0415 - imports rerun
+
+        turns = 600 if options.quick else 2400
+        report["session"] = session.run(turns=turns)
+        report["session_all_plots"] = session.run(turns=turns, degree_plots=1000)
     if options.json:
         Path(options.json).write_text(
             json.dumps(report, indent=2, default=_plain), encoding="utf-8"

@@ -169,7 +169,12 @@ def _recorder(options: argparse.Namespace) -> hooks.Recording | None:
         print("scenechat: recording plugin not installed; not recording", file=sys.stderr)
         return None
     path = None if options.no_record else Path(options.record or paths.default_recording())
-    return factory(path, connect_url=connect, arrows_above=options.arrows_above)
+    return factory(
+        path,
+        connect_url=connect,
+        arrows_above=options.arrows_above,
+        degree_plots=options.degree_plots,
+    )
 
 
 STREAM_SUFFIXES = (".jsonl", ".ndjson")
@@ -288,6 +293,16 @@ def _degree(text: str) -> float:
     return value
 
 
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}")
+    return value
+
+
 def _version() -> str:
     """The installed distribution's version: pyproject.toml is the one place it is written."""
     try:
@@ -331,6 +346,14 @@ def _parser() -> argparse.ArgumentParser:
         default=0.1,
         metavar="DEGREE",
         help="draw relations above this degree as arrows in the recording (default 0.1)",
+    )
+    shared.add_argument(
+        "--degree-plots",
+        type=_count,
+        default=100,
+        metavar="N",
+        help="plot the degrees of at most N learned scenes per turn, the best-matching"
+        " (default 100; each costs the recording about 1 KB a turn)",
     )
     chat_parser = commands.add_parser("chat", parents=[shared], help="talk to the robot")
     chat_parser.add_argument("--connect", metavar="URL", help="stream to a running rerun viewer")

@@ -33,6 +33,7 @@ class RecorderFactory(Protocol):
         connect_url: str | None = None,
         strict: bool = False,
         arrows_above: float = 0.1,
+        degree_plots: int = 100,
     ) -> Recording: ...
 
 

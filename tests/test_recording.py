@@ -382,15 +382,42 @@ def test_a_recorded_tour_passes_verifies_and_reviews(tmp_path: Path) -> None:
     assert re.search(r"turn (\d+): study gone .*\n  turn \1: library defined", review)
 
 
-def test_a_huge_memory_logs_the_best_matching_scenes_and_a_zero_for_those_that_drop_out(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
-    monkeypatch.setattr(turn_logging, "MAX_RECOGNITION_SERIES", 2)
+def test_a_huge_memory_logs_the_best_matching_scenes_and_a_zero_for_those_that_drop_out() -> None:
     state = turn_logging.RecordingState()
-    series = turn_logging.recognition_series
-    assert series({"a": 0.1, "b": 0.9, "c": 0.5}, state) == {"b": 0.9, "c": 0.5}
-    assert series({"a": 0.8, "b": 0.9, "c": 0.0}, state) == {"a": 0.8, "b": 0.9, "c": 0.0}
-    assert series({"a": 0.3}, state) == {"a": 0.3}  # fewer than the cap: all of them
+
+    def series(degrees: dict[str, float]) -> dict[str, float]:
+        return turn_logging.recognition_series(degrees, state, limit=2)
+
+    assert series({"a": 0.1, "b": 0.9, "c": 0.5}) == {"b": 0.9, "c": 0.5}
+    assert series({"a": 0.8, "b": 0.9, "c": 0.0}) == {"a": 0.8, "b": 0.9, "c": 0.0}
+    assert series({"a": 0.3}) == {"a": 0.3}  # fewer than the cap: all of them
+
+
+def test_degree_plots_bounds_the_recognition_scalars(tmp_path: Path) -> None:
+    path = tmp_path / "few.rrd"
+    result = scenechat(
+        "run",
+        str(EXAMPLES / "paper.txt"),
+        "--memory",
+        ":memory:",
+        "--record",
+        str(path),
+        "--degree-plots",
+        "1",
+    )
+    assert result.returncode == 0, result.stderr
+    rows = {
+        scene: [
+            row.turn for row in entity_rows(path, f"/recognition/{scene}", ("Scalars:scalars",))
+        ]
+        for scene in ("Scene1", "Scene2", "Scene3")
+    }
+    # Scene1 (learned at turn 2) is at 1 on every one of the paper's scenes, first of any tie:
+    # it alone is the best-matching from then on, so the others are never plotted
+    assert rows == {"Scene1": list(range(2, 11)), "Scene2": [], "Scene3": []}
+    bad = scenechat("--degree-plots", "-1", "--memory", ":memory:", "--no-record", stdin="")
+    assert bad.returncode == 2
+    assert "expected a whole number >= 0, got '-1'" in bad.stderr
 
 
 def test_each_relation_is_drawn_once_not_again_as_its_converse(tmp_path: Path) -> None:

@@ -124,6 +124,7 @@ def open_recorder(
     connect_url: str | None = None,
     strict: bool = False,
     arrows_above: float = LoggingOptions.arrows_above,
+    degree_plots: int = LoggingOptions.degree_plots,
 ) -> Recorder:
     """The entry point the command line finds through the `scenechat.viz` plugin group.
 
@@ -131,5 +132,5 @@ def open_recorder(
     so malformed logging raises inside the recorder and is reported, instead of only warning.
     """
     strict = strict or os.environ.get("SCENECHAT_RERUN_STRICT") == "1"
-    options = LoggingOptions(arrows_above=arrows_above)
+    options = LoggingOptions(arrows_above=arrows_above, degree_plots=degree_plots)
     return Recorder(path, connect_url=connect_url, strict=strict, options=options)

@@ -32,10 +32,12 @@ MAX_GRAPH_EDGES = 5_000
 """Beyond this many pairs the graphs are not drawn (a note says so): no viewer lays them out."""
 MAX_FIRST_DOCUMENTS = 500
 """A session opened on a larger memory writes class documents only for classes it changes."""
-MAX_RECOGNITION_SERIES = 1_000
-"""Up to this many learned scenes, each has its degree logged at every turn. A larger memory
-logs the best-matching this many (and a 0 for any that dropped out since the last turn): no
-plot shows more, and each scalar costs the turn about 30 microseconds."""
+MAX_RECOGNITION_SERIES = 100
+"""Up to this many learned scenes (`--degree-plots`), each has its degree logged at every turn.
+A larger memory logs the best-matching this many (and a 0 for any that dropped out since the
+last turn): no plot shows more, and each scalar costs the turn about 30 microseconds, the file
+about a kilobyte and the process an index entry rerun keeps until the end (every turn is
+flushed, so each scene's scalar is a chunk of its own)."""
 
 
 @dataclass
@@ -54,6 +56,8 @@ class RecordingState:
 class LoggingOptions:
     arrows_above: float = 0.1
     """Relations of at most this degree are not drawn as arrows."""
+    degree_plots: int = MAX_RECOGNITION_SERIES
+    """At most this many scenes' degrees per turn: the best-matching."""
 
 
 def log_turn(
@@ -69,19 +73,25 @@ def log_turn(
     if event.world is not None and event.world is not state.world:
         _log_world(rr, rec, event.world, state, options)
         state.world = event.world
-    for name, degree in recognition_series(event.degrees, state).items():
+    for name, degree in recognition_series(
+        event.degrees, state, limit=options.degree_plots
+    ).items():
         rec.log(f"{paths.RECOGNITION}/{rr.escape_entity_path_part(name)}", rr.Scalars(degree))
     if event.knowledge_changed:
         _log_hierarchy(rr, rec, event)
         _log_classes(rr, rec, event, state)
 
 
-def recognition_series(degrees: Mapping[str, float], state: RecordingState) -> dict[str, float]:
-    """Every scene's degree, or for a memory beyond MAX_RECOGNITION_SERIES the best ones."""
-    if len(degrees) <= MAX_RECOGNITION_SERIES:
+def recognition_series(
+    degrees: Mapping[str, float], state: RecordingState, *, limit: int | None = None
+) -> dict[str, float]:
+    """Every scene's degree, or for a memory beyond `limit` (MAX_RECOGNITION_SERIES unless
+    given) the best ones."""
+    limit = MAX_RECOGNITION_SERIES if limit is None else limit
+    if len(degrees) <= limit:
         shown = dict(degrees)
     else:
-        best = heapq.nlargest(MAX_RECOGNITION_SERIES, degrees.items(), key=lambda item: item[1])
+        best = heapq.nlargest(limit, degrees.items(), key=lambda item: item[1])
         shown = dict(best)
         shown.update((name, 0.0) for name in state.recognition_series - shown.keys())
     state.recognition_series = {name for name, degree in shown.items() if degree > 0.0}
