@@ -56,6 +56,7 @@ def main() -> int:
 
         turns = 600 if options.quick else 2400
         report["session"] = session.run(turns=turns)
+        report["session_few_plots"] = session.run(turns=turns, degree_plots=20)
         report["session_all_plots"] = session.run(turns=turns, degree_plots=1000)
     if options.json:
         Path(options.json).write_text(
