@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pytest
 
-from bench import latency, m1, recording, scale
+from bench import latency, m1, recording, scale, session
 
 
 def test_scale_reports_recognition_learning_and_opening() -> None:
@@ -35,3 +35,10 @@ def test_latency_reports_every_intent_and_the_crowded_table(
     report = latency.run(scenes=10)
     assert {"describe", "locate", "teach", "list"} <= set(report["by_intent"])
     assert set(report["crowded_table"]) == set(latency.TABLE_UTTERANCES)
+
+
+def test_a_long_session_reports_each_window_of_turns() -> None:
+    rows = session.run(turns=24, window=12, degree_plots=5)
+    assert [r["turns"] for r in rows] == [12, 24]
+    assert rows[-1]["scenes"] >= 2
+    assert rows[-1]["recording_mb"] > 0
