@@ -58,7 +58,7 @@ def location(
     if not where:
         return f"{named} is on the table, apart from the rest."
     said = [f"{_words(r.relation)} {r.reference} ({replies.degree_text(r.degree)})" for r in where]
-    return f"{named} is {replies.joined(_cut(said, limit))}."
+    return f"{named} is {replies.joined(_cut(said, limit, more='more relations'))}."
 
 
 def locations(world: GroundedScene, found: Sequence[tuple[str, float]], *, phrase: str) -> str:
@@ -113,8 +113,8 @@ def _words(relation: str) -> str:
     return relation.replace("_", " ")
 
 
-def _cut(items: list[str], limit: int) -> list[str]:
+def _cut(items: list[str], limit: int, *, more: str = "more") -> list[str]:
     """The first items, and "N more" for the rest (never "1 more" in place of the item)."""
     if len(items) <= limit:
         return items
-    return [*items[: limit - 1], f"{len(items) - limit + 1} more"]
+    return [*items[: limit - 1], f"{len(items) - limit + 1} {more}"]

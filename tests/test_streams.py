@@ -36,9 +36,13 @@ def test_a_followed_file_gives_the_newest_frame_at_each_turn(tmp_path: Path) -> 
     first = json.loads(read_until(process, "\n"))
     with stream.open("a") as appending:  # the perception pipeline sees something new
         appending.write(json.dumps(BOOK_AND_CUP) + "\n")
-    time.sleep(0.5)
-    say(process, "what is this?\n")
-    second = json.loads(read_until(process, "\n"))
+    deadline = time.monotonic() + 30  # the stream is polled: ask until the new frame is in
+    while True:
+        say(process, "what is this?\n")
+        second = json.loads(read_until(process, "\n"))
+        if "hasCupRight" in second["scene"] or time.monotonic() > deadline:
+            break
+        time.sleep(0.1)
     process.stdin.close()
     assert process.wait(timeout=30) == 0
     # 10 cm boxes 30 cm apart: near to (0.30 - 0.20) / 0.25 = 0.4 (see grounding/spatial.py)
