@@ -55,10 +55,12 @@ def test_killing_the_process_at_random_moments_loses_no_learned_scene(tmp_path: 
         process = start_scenechat(
             "run", str(script), "--memory", str(memory_path), "--no-record", "--json"
         )
-        time.sleep(rng.uniform(0.3, 1.2))
+        assert process.stdout is not None
+        first = process.stdout.readline()  # teaching has begun (however slow the start was)
+        time.sleep(rng.uniform(0.05, 0.8))
         os.kill(process.pid, signal.SIGKILL)
         stdout, _ = process.communicate()
-        said |= set(learned_names(stdout))
+        said |= set(learned_names(first + stdout))
         memory = assert_memory_is_whole(memory_path)
         assert said <= set(memory.names()), "a scene the robot said it learned is missing"
         memory.close()
