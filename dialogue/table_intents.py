@@ -8,6 +8,7 @@ words), and it never touches learned scenes. `DialogueManager` provides the stat
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import replace
 
 from dialogue import replies, table_talk
@@ -18,7 +19,6 @@ from dialogue.understanding import Request, strip_article
 from grounding import Frame, GroundedScene, Resolution, demo_frame, resolve
 from grounding.editing import STEP_M, with_moved, with_object, with_placed, without
 from grounding.referring import RELATION_PHRASES
-from reasoner import SceneIndividual
 
 
 class TableIntents:
@@ -30,16 +30,10 @@ class TableIntents:
     _choice: Choice | None
     _chosen: tuple[str, str] | None  # (phrase, object id) while a question is re-answered
 
-    def set_frame(self, frame: Frame) -> None:
-        raise NotImplementedError  # the manager's
-
-    def _answer(self, utterance: str) -> Turn:
-        raise NotImplementedError  # the manager's
-
-    def _turn(
-        self, user: str, intent: str, reply: str, *, scene: SceneIndividual | None = None
-    ) -> Turn:
-        raise NotImplementedError  # the manager's
+    # the manager's methods these handlers call
+    set_frame: Callable[[Frame], None]
+    _answer: Callable[[str], Turn]
+    _turn: Callable[..., Turn]
 
     def _on_edit(self, utterance: str, request: Request) -> Turn:
         scene = request.argument or ""
