@@ -18,7 +18,7 @@ from dialogue.turn import Turn
 from dialogue.understanding import Request, strip_article
 from grounding import Frame, GroundedScene, Resolution, demo_frame, resolve
 from grounding.editing import STEP_M, with_moved, with_object, with_placed, without
-from grounding.referring import RELATION_PHRASES
+from grounding.referring import relation_named
 
 
 class TableIntents:
@@ -142,9 +142,7 @@ class TableIntents:
         type_name = self.synonyms.get(word.casefold(), word.rstrip("s").capitalize())
         relation = landmark = None
         if request.argument and request.landmark:
-            relation = dict(RELATION_PHRASES).get(
-                request.argument.casefold().replace("on top of", "on"), "near"
-            )
+            relation = relation_named(request.argument)
             referred = self._referred(utterance, "edit", request.landmark)
             if isinstance(referred, Turn):
                 return referred
@@ -177,16 +175,13 @@ class TableIntents:
         if isinstance(object_id, Turn):
             return object_id
         words = (request.argument or "near").casefold()
-        relation = dict(RELATION_PHRASES).get(
-            words.replace("on top of", "on").replace("onto", "on")
-        )
+        relation = relation_named(words)
         referred = self._referred(utterance, "edit", request.landmark or "")
         if isinstance(referred, Turn):
             return referred
         landmark = referred[0]
         if landmark == object_id:
             return self._turn(utterance, "edit", f"I cannot put {object_id} {words} itself.")
-        relation = relation or "near"
         self.set_frame(
             with_placed(self.world.frame, object_id, relation=relation, landmark=landmark)
         )

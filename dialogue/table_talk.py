@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 from dialogue import replies
 from grounding import GroundedScene, PerceivedObject, Related, placement, related_to
-from grounding.referring import RELATION_PHRASES
+from grounding.referring import relation_named
 
 DESCRIBE_OBJECTS = 12
 """Objects named in a description before "and N more"."""
@@ -81,7 +81,7 @@ def related(
 ) -> str:
     """`Left of C: B at 0.50 (a book, 0.70).`, or for several landmarks (a plural) each object
     with the one it is related to: `Near the books (B and D): C at 0.80 (a cup, 1.00; near D).`"""
-    relation = dict(RELATION_PHRASES).get(relation_words.casefold(), "near")
+    relation = relation_named(relation_words)
     phrase = _words(relation)
     many = len(landmarks) > 1
     place = f"{said} ({replies.joined(_cut([i for i, _ in landmarks], DESCRIBE_OBJECTS))})"

@@ -114,6 +114,13 @@ def placement(world: GroundedScene, object_id: str) -> list[RelationDegree]:
     return sorted(found, key=lambda r: -r.degree)
 
 
+def relation_named(words: str) -> str:
+    """The relation word for a spoken place ("to the left of" -> left_of, "on top of" and
+    "onto" -> above); near for words that name none."""
+    spoken = words.casefold().replace("on top of", "on").replace("onto", "on")
+    return dict(RELATION_PHRASES).get(spoken, "near")
+
+
 def split_relation(phrase: str) -> tuple[str, str, str] | None:
     """("book", "left_of", "the cup") from "the book left of the cup", or None."""
     text = _ARTICLES.sub("", phrase.strip())
