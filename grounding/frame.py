@@ -152,12 +152,10 @@ def _observer_yaw(value: object, where: _Where, objects: tuple[PerceivedObject, 
 
 
 def _observer_position(value: object, where: _Where) -> Vector3:
-    if isinstance(value, list | tuple) and len(value) == 3:
-        numbers = [_number(v) for v in value]
-        if None not in numbers:
-            x, y, z = (float(n or 0.0) for n in numbers)
-            return (x, y, z)
-    raise where.error("observer.position", "three numbers [x, y, z] in metres", value)
+    numbers = _three_numbers(value)
+    if numbers is None:
+        raise where.error("observer.position", "three numbers [x, y, z] in metres", value)
+    return numbers
 
 
 def _facing(standing: Vector3, objects: tuple[PerceivedObject, ...], where: _Where) -> float:
@@ -270,13 +268,20 @@ def _degree(value: object, where: _Where, field: str) -> float:
     return number
 
 
-def _vector(value: object, where: _Where, field: str, *, positive: bool) -> Vector3:
+def _three_numbers(value: object) -> Vector3 | None:
+    """[x, y, z] as floats, or None for anything else."""
     if isinstance(value, list | tuple) and len(value) == 3:
         numbers = [_number(v) for v in value]
         if None not in numbers:
             x, y, z = (float(n or 0.0) for n in numbers)
-            if not positive or min(x, y, z) > 0.0:
-                return (x, y, z)
+            return (x, y, z)
+    return None
+
+
+def _vector(value: object, where: _Where, field: str, *, positive: bool) -> Vector3:
+    numbers = _three_numbers(value)
+    if numbers is not None and (not positive or min(numbers) > 0.0):
+        return numbers
     what = (
         "three positive numbers [dx, dy, dz] in metres"
         if positive
