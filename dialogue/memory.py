@@ -34,7 +34,7 @@ from dialogue.memory_file import (
     prepare,
     read_settings,
 )
-from dialogue.pair_blocks import write_block
+from dialogue.pair_blocks import drop_blocks, write_block
 from dialogue.pair_buffer import PairBuffer
 from reasoner import (
     ClassTable,
@@ -252,7 +252,7 @@ class SceneMemory:
             stored = self.resolve(name)
             scene_id = self._ids[stored]
             self._db.execute("UPDATE scenes SET forgotten = 1 WHERE id = ?", (scene_id,))
-            self._db.execute("DELETE FROM pair_blocks WHERE scene_id = ?", (scene_id,))
+            drop_blocks(self._db, scene_id)
             self._log("forget", scene_id, {})
         self._evict(stored)
         return stored

@@ -33,7 +33,7 @@ def write_block(
     degrees: list[float],
 ) -> None:
     """One scene's block, after its older ones (which can never count again) are gone."""
-    connection.execute("DELETE FROM pair_blocks WHERE scene_id = ?", (scene_id,))
+    drop_blocks(connection, scene_id)
     connection.execute(
         "INSERT INTO pair_blocks (scene_id, sub, sup, degrees) VALUES (?, ?, ?, ?)",
         (
@@ -43,6 +43,11 @@ def write_block(
             np.asarray(degrees, dtype=_DEGREES).tobytes(),
         ),
     )
+
+
+def drop_blocks(connection: sqlite3.Connection, scene_id: int) -> None:
+    """A scene's blocks gone (it was forgotten: a restored scene gets a fresh block)."""
+    connection.execute("DELETE FROM pair_blocks WHERE scene_id = ?", (scene_id,))
 
 
 def read_pairs(connection: sqlite3.Connection) -> tuple[IntArray, IntArray, FloatArray]:
