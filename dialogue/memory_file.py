@@ -265,7 +265,7 @@ def _blocks_from_rows(connection: sqlite3.Connection) -> None:
 
 
 MIGRATIONS: dict[int, tuple[Step, ...]] = {
-    1: (
+    1: (  # the table written out as schema 2 has it: later schemas migrate from this one
         """CREATE TABLE pair_blocks (
             id INTEGER PRIMARY KEY,
             scene_id INTEGER NOT NULL REFERENCES scenes(id) ON DELETE CASCADE,

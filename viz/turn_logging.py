@@ -83,11 +83,9 @@ def log_turn(
 
 
 def recognition_series(
-    degrees: Mapping[str, float], state: RecordingState, *, limit: int | None = None
+    degrees: Mapping[str, float], state: RecordingState, *, limit: int
 ) -> dict[str, float]:
-    """Every scene's degree, or for a memory beyond `limit` (MAX_RECOGNITION_SERIES unless
-    given) the best ones."""
-    limit = MAX_RECOGNITION_SERIES if limit is None else limit
+    """Every scene's degree, or for a memory beyond `limit` scenes the best ones."""
     if len(degrees) <= limit:
         shown = dict(degrees)
     else:
