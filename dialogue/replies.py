@@ -35,6 +35,14 @@ def graded(name: str, degree: float) -> str:
     return f"{name} ({degree_word(degree)}, {degree_text(degree)})"
 
 
+def cut(items: list[str], limit: int, *, more: str = "{} more") -> list[str]:
+    """The first items, and `more` (with the count) for the rest: never "1 more" in place of
+    the one item it would stand for."""
+    if len(items) <= limit:
+        return items
+    return [*items[: limit - 1], more.format(len(items) - limit + 1)]
+
+
 def joined(items: Sequence[str]) -> str:
     """`a`, `a and b`, `a, b and c`."""
     if len(items) <= 1:
@@ -56,9 +64,7 @@ FEATURES_SHOWN = 16
 def features_text(counts: Sequence[tuple[str, float]]) -> str:
     """`hasBookRight 1.20, hasCupRight 0.50`, or the first 15 and `and 55 more`."""
     said = [f"{name} {degree_text(value)}" for name, value in counts]
-    if len(said) > FEATURES_SHOWN:
-        said = [*said[: FEATURES_SHOWN - 1], f"and {len(said) - FEATURES_SHOWN + 1} more"]
-    return ", ".join(said)
+    return ", ".join(cut(said, FEATURES_SHOWN, more="and {} more"))
 
 
 def class_text(scene_class: Mapping[str, Shoulder]) -> str:

@@ -26,7 +26,7 @@ def description(world: GroundedScene) -> str:
     objects = world.frame.objects
     if not objects:
         return "I see nothing on the table."
-    things = _cut([f"{o.id} ({typed(o)})" for o in objects], DESCRIBE_OBJECTS)
+    things = replies.cut([f"{o.id} ({typed(o)})" for o in objects], DESCRIBE_OBJECTS)
     plural = "s" if len(objects) != 1 else ""
     said = [
         f"{r.target} is {_words(r.relation)} {r.reference} ({replies.degree_text(r.degree)})."
@@ -58,7 +58,7 @@ def location(
     if not where:
         return f"{named} is on the table, apart from the rest."
     said = [f"{_words(r.relation)} {r.reference} ({replies.degree_text(r.degree)})" for r in where]
-    return f"{named} is {replies.joined(_cut(said, limit, more='more relations'))}."
+    return f"{named} is {replies.joined(replies.cut(said, limit, more='{} more relations'))}."
 
 
 def locations(world: GroundedScene, found: Sequence[tuple[str, float]], *, phrase: str) -> str:
@@ -84,13 +84,15 @@ def related(
     relation = relation_named(relation_words)
     phrase = _words(relation)
     many = len(landmarks) > 1
-    place = f"{said} ({replies.joined(_cut([i for i, _ in landmarks], DESCRIBE_OBJECTS))})"
+    place = f"{said} ({replies.joined(replies.cut([i for i, _ in landmarks], DESCRIBE_OBJECTS))})"
     place = place if many else said
     found = related_to(world, relation, landmarks)
     if not found:
         return f"Nothing is {phrase} {place}."
     listed = [_related_text(world, r, f"; {phrase} {r.landmark}" if many else "") for r in found]
-    return f"{phrase.capitalize()} {place}: {replies.joined(_cut(listed, DESCRIBE_RELATIONS))}."
+    return (
+        f"{phrase.capitalize()} {place}: {replies.joined(replies.cut(listed, DESCRIBE_RELATIONS))}."
+    )
 
 
 def typed(item: PerceivedObject) -> str:
@@ -111,10 +113,3 @@ def _object(world: GroundedScene, object_id: str) -> PerceivedObject:
 
 def _words(relation: str) -> str:
     return relation.replace("_", " ")
-
-
-def _cut(items: list[str], limit: int, *, more: str = "more") -> list[str]:
-    """The first items, and "N more" for the rest (never "1 more" in place of the item)."""
-    if len(items) <= limit:
-        return items
-    return [*items[: limit - 1], f"{len(items) - limit + 1} {more}"]
