@@ -34,3 +34,20 @@ def scene_classes(draw: st.DrawFn, *, allow_steps: bool = True) -> SceneClass:
 def individuals(draw: st.DrawFn, *, min_size: int = 0) -> SceneIndividual:
     names = draw(st.sets(st.sampled_from(FEATURES), min_size=min_size))
     return SceneIndividual.of({n: draw(positive_counts) for n in sorted(names)})
+
+
+def typed_scenes(
+    *, max_objects: int, types: int, max_relations: int
+) -> st.SearchStrategy[tuple[list[list[float]], list[list[list[float]]]]]:
+    """(type degrees per object, relation matrices) for M1: 1 to `max_objects` objects with
+    `types` type degrees each, and 1 to `max_relations` dense n x n relations."""
+    return st.integers(min_value=1, max_value=max_objects).flatmap(
+        lambda n: st.tuples(
+            st.lists(st.lists(degrees, min_size=types, max_size=types), min_size=n, max_size=n),
+            st.lists(
+                st.lists(st.lists(degrees, min_size=n, max_size=n), min_size=n, max_size=n),
+                min_size=1,
+                max_size=max_relations,
+            ),
+        )
+    )

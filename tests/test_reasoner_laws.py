@@ -201,18 +201,7 @@ def equation_two_by_hand(
     ]
 
 
-@given(
-    st.integers(min_value=1, max_value=6).flatmap(
-        lambda n: st.tuples(
-            st.lists(st.lists(sst.degrees, min_size=3, max_size=3), min_size=n, max_size=n),
-            st.lists(
-                st.lists(st.lists(sst.degrees, min_size=n, max_size=n), min_size=n, max_size=n),
-                min_size=1,
-                max_size=3,
-            ),
-        )
-    )
-)
+@given(sst.typed_scenes(max_objects=6, types=3, max_relations=3))
 def test_sigma_counts_equal_equation_two_written_as_loops(
     data: tuple[list[list[float]], list[list[list[float]]]],
 ) -> None:
@@ -221,20 +210,8 @@ def test_sigma_counts_equal_equation_two_written_as_loops(
     np.testing.assert_allclose(sigma_counts(types, relations), expected, atol=1e-12)
 
 
-typed_scenes = st.integers(min_value=1, max_value=8).flatmap(
-    lambda n: st.tuples(
-        st.lists(st.lists(sst.degrees, min_size=4, max_size=4), min_size=n, max_size=n),
-        st.lists(
-            st.lists(st.lists(sst.degrees, min_size=n, max_size=n), min_size=n, max_size=n),
-            min_size=1,
-            max_size=2,
-        ),
-    )
-)
-
-
 @pytest.mark.parametrize("scratch_elements", [1, 5, 1 << 17])
-@given(typed_scenes)
+@given(sst.typed_scenes(max_objects=8, types=4, max_relations=2))
 def test_sigma_counts_do_not_depend_on_how_types_are_batched_or_matrices_laid_out(
     scratch_elements: int, data: tuple[list[list[float]], list[list[list[float]]]]
 ) -> None:
