@@ -13,6 +13,7 @@ import numpy as np
 
 from bench.timing import median_ms, print_table
 from grounding import ground, parse_frame
+from grounding.scene import boxes, type_table
 from grounding.spatial import spatial_relations
 from grounding.vocabulary import GEOMETRIC_RELATIONS
 from reasoner import sigma_counts
@@ -90,7 +91,8 @@ def run_geometry(sizes: list[int]) -> list[dict[str, Any]]:
         frame = geometry_frame(objects, seed=objects)
         ground(geometry_frame(10, seed=0))  # warm numpy's code paths, as a running chat has
         repeats = 20 if objects <= 100 else 7 if objects <= 1000 else 3
-        positions, halves, type_degrees = _arrays(frame)
+        positions, halves = boxes(frame)
+        _, type_degrees = type_table(frame)
         relations = spatial_relations(positions, halves)
         matrices = [relations[word] for word in GEOMETRIC_RELATIONS]
         results.append(
@@ -114,11 +116,3 @@ def run_geometry(sizes: list[int]) -> list[dict[str, Any]]:
         ],
     )
     return results
-
-
-def _arrays(frame: Any) -> tuple[Any, Any, Any]:
-    positions = np.array([o.position_in_table_m for o in frame.objects])
-    halves = np.array([o.size_m for o in frame.objects]) / 2.0
-    names = sorted({name for o in frame.objects for name, _ in o.types})
-    type_degrees = np.array([[o.type_degree(name) for name in names] for o in frame.objects])
-    return positions, halves, type_degrees

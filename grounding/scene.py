@@ -101,10 +101,7 @@ def _largest(values: FloatArray, count: int) -> IntArray:
 
 def ground(frame: Frame) -> GroundedScene:
     """The frame's relations and individual."""
-    type_names = tuple(sorted({name for o in frame.objects for name, _ in o.types}))
-    type_degrees = np.array(
-        [[o.type_degree(name) for name in type_names] for o in frame.objects], dtype=float
-    ).reshape(len(frame.objects), len(type_names))
+    type_names, type_degrees = type_table(frame)
     if frame.relations is not None:
         words, degrees = _given_relations(frame.object_ids(), frame.relations)
     else:
@@ -116,6 +113,22 @@ def ground(frame: Frame) -> GroundedScene:
         relation_degrees=degrees,
     )
     return GroundedScene(frame, type_names, words, degrees, individual)
+
+
+def type_table(frame: Frame) -> tuple[tuple[str, ...], FloatArray]:
+    """The frame's type names (sorted) and each object's degree of each, (objects, types)."""
+    type_names = tuple(sorted({name for o in frame.objects for name, _ in o.types}))
+    type_degrees = np.array(
+        [[o.type_degree(name) for name in type_names] for o in frame.objects], dtype=float
+    ).reshape(len(frame.objects), len(type_names))
+    return type_names, type_degrees
+
+
+def boxes(frame: Frame) -> tuple[FloatArray, FloatArray]:
+    """Centres and half extents of the objects' boxes, in metres in the table frame."""
+    positions = np.array([o.position_in_table_m for o in frame.objects], dtype=float)
+    halves = np.array([o.size_m for o in frame.objects], dtype=float) / 2.0
+    return positions.reshape(-1, 3), halves.reshape(-1, 3)
 
 
 def _given_relations(
@@ -134,7 +147,6 @@ def _geometric_relations(frame: Frame) -> tuple[tuple[str, ...], tuple[FloatArra
     n = len(frame.objects)
     if n == 0:
         return GEOMETRIC_RELATIONS, tuple(np.zeros((0, 0)) for _ in GEOMETRIC_RELATIONS)
-    positions = np.array([o.position_in_table_m for o in frame.objects], dtype=float)
-    halves = np.array([o.size_m for o in frame.objects], dtype=float) / 2.0
+    positions, halves = boxes(frame)
     relations = spatial_relations(positions, halves, yaw_rad=frame.observer_yaw_rad)
     return GEOMETRIC_RELATIONS, tuple(relations[word] for word in GEOMETRIC_RELATIONS)
