@@ -68,9 +68,13 @@ class TableIntents:
         reply = table_talk.description(self.world)
         return self._turn(utterance, "describe", reply, scene=self.world.individual)
 
-    def _referred(self, utterance: str, intent: str, phrase: str) -> tuple[str, float] | Turn:
-        """The object a phrase refers to with its degree, or the turn that asks or says why not."""
-        found = resolve(self.world, phrase, synonyms=self.synonyms)
+    def _referred(
+        self, utterance: str, intent: str, phrase: str, found: Resolution | None = None
+    ) -> tuple[str, float] | Turn:
+        """The object a phrase refers to with its degree, or the turn that asks or says why not
+        (`found`: the phrase already resolved, when the caller needed that first)."""
+        if found is None:
+            found = resolve(self.world, phrase, synonyms=self.synonyms)
         if self._chosen is not None and self._chosen[0] == phrase:
             chosen = [c for c in found.candidates if c[0] == self._chosen[1]]
             if chosen:
@@ -113,7 +117,7 @@ class TableIntents:
             else:  # "where are the cups?"
                 reply = table_talk.locations(self.world, found.candidates, phrase=phrase)
             return self._turn(utterance, "locate", reply)
-        referred = self._referred(utterance, "locate", phrase)
+        referred = self._referred(utterance, "locate", phrase, found)
         if isinstance(referred, Turn):
             return referred
         object_id, degree = referred
