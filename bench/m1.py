@@ -10,13 +10,13 @@ from functools import partial
 from typing import Any
 
 import numpy as np
+from scenechat.grounding import ground, parse_frame
+from scenechat.grounding.scene import boxes, type_table
+from scenechat.grounding.spatial import spatial_relations
+from scenechat.grounding.vocabulary import GEOMETRIC_RELATIONS
+from scenechat.reasoner import sigma_counts
 
 from bench.timing import median_ms, print_table
-from grounding import ground, parse_frame
-from grounding.scene import boxes, type_table
-from grounding.spatial import spatial_relations
-from grounding.vocabulary import GEOMETRIC_RELATIONS
-from reasoner import sigma_counts
 
 TYPES = 10
 

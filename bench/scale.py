@@ -16,11 +16,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-from bench import workload
-from bench.timing import median_ms, percentile, print_table, samples_ms
-from dialogue import SceneMemory
-from reasoner import (
+from scenechat.memory import SceneMemory
+from scenechat.reasoner import (
     ClassTable,
     SceneIndividual,
     learn_class,
@@ -28,6 +25,9 @@ from reasoner import (
     ranked,
     recognition_degrees,
 )
+
+from bench import workload
+from bench.timing import median_ms, percentile, print_table, samples_ms
 
 TARGETS_MS = {
     ("typical", "recognise"): 2.0,
@@ -110,7 +110,7 @@ def _open_in_fresh_process(path: Path) -> dict[str, float]:
     program = (
         "import json, time\n"
         "t0 = time.perf_counter()\n"
-        "from dialogue import SceneMemory\n"
+        "from scenechat.memory import SceneMemory\n"
         "t1 = time.perf_counter()\n"
         f"m = SceneMemory.open({str(path)!r})\n"
         "t2 = time.perf_counter()\n"

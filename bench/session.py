@@ -15,9 +15,11 @@ import time
 from pathlib import Path
 from typing import Any
 
+from scenechat.dialogue import DialogueManager, TurnEvent
+from scenechat.memory import SceneMemory
+from scenechat.viz.recorder import open_recorder
+
 from bench.timing import print_table
-from dialogue import DialogueManager, SceneMemory, TurnEvent
-from viz.recorder import open_recorder
 
 ROUND = (
     "show scene {k}",

@@ -1,42 +1,26 @@
-"""The dialogue layer: understanding, the manager, replies, chat, scripts, memory, command line.
+"""The dialogue layer: understanding utterances, the manager and its intents, replies, scripts.
 
-The public surface: `DialogueManager` (one utterance in, one `Turn` out), `SceneMemory` (the
-durable store of learned scenes), `understand` (utterance -> `Request`), and `play` (scripts).
+The public surface: `DialogueManager` (one utterance in, one `Turn` out), `understand`
+(utterance -> `Request`), and `play` (dialogue scripts). What it learns lives in
+`scenechat.memory`; what it sees comes from `scenechat.grounding`.
 """
 
-from dialogue.errors import (
-    DialogueError,
-    MemoryFileError,
-    MemoryInUseError,
-    SceneNameError,
-    ScriptError,
-    UnknownSceneError,
-)
-from dialogue.manager import DialogueManager
-from dialogue.memory import SceneMemory, Undone
-from dialogue.memory_file import IN_MEMORY, MemorySettings
-from dialogue.script import ScriptResult, parse_script, play, read_script
-from dialogue.turn import Match, Subsumption, Turn, TurnEvent
-from dialogue.understanding import Request, understand
+from scenechat.dialogue.errors import DialogueError, ScriptError
+from scenechat.dialogue.manager import DialogueManager
+from scenechat.dialogue.script import ScriptResult, parse_script, play, read_script
+from scenechat.dialogue.turn import Match, Subsumption, Turn, TurnEvent
+from scenechat.dialogue.understanding import Request, understand
 
 __all__ = [
-    "IN_MEMORY",
     "DialogueError",
     "DialogueManager",
     "Match",
-    "MemoryFileError",
-    "MemoryInUseError",
-    "MemorySettings",
     "Request",
-    "SceneMemory",
-    "SceneNameError",
     "ScriptError",
     "ScriptResult",
     "Subsumption",
     "Turn",
     "TurnEvent",
-    "Undone",
-    "UnknownSceneError",
     "parse_script",
     "play",
     "read_script",

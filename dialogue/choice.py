@@ -12,7 +12,7 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from grounding import GroundedScene, resolve
+from scenechat.grounding import GroundedScene, resolve
 
 ORDINALS: Mapping[str, int] = {
     "first": 0,

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dialogue import replies
-from reasoner import SceneClass, SceneIndividual, Shoulder
+from scenechat.dialogue import replies
+from scenechat.reasoner import SceneClass, SceneIndividual, Shoulder
 
 
 @dataclass(frozen=True, slots=True)

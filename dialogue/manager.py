@@ -18,32 +18,29 @@ from dataclasses import replace
 
 import numpy as np
 import numpy.typing as npt
-
-from dialogue import replies
-from dialogue.choice import Choice
-from dialogue.errors import SceneNameError, UnknownSceneError
-from dialogue.explanations import explanation, what_is_missing
-from dialogue.memory import SceneMemory
-from dialogue.names import match_name
-from dialogue.pending import Pending
-from dialogue.table_intents import TableIntents
-from dialogue.turn import Edges, Match, Subsumption, Turn, TurnEvent
-from dialogue.understanding import (
-    MAX_NAME_CHARS,
+from scenechat.dialogue import replies
+from scenechat.dialogue.choice import Choice
+from scenechat.dialogue.explanations import explanation, what_is_missing
+from scenechat.dialogue.names import match_name
+from scenechat.dialogue.pending import Pending
+from scenechat.dialogue.table_intents import TableIntents
+from scenechat.dialogue.turn import Edges, Match, Subsumption, Turn, TurnEvent
+from scenechat.dialogue.understanding import (
     MAX_UTTERANCE_CHARS,
     Request,
     clean_name,
     strip_article,
     understand,
 )
-from grounding import (
+from scenechat.grounding import (
     Frame,
     GroundedScene,
     demo_frame,
     ground,
 )
-from grounding.referring import DEFAULT_SYNONYMS
-from reasoner import (
+from scenechat.grounding.referring import DEFAULT_SYNONYMS
+from scenechat.memory import SceneMemory, UnknownSceneError, checked_name
+from scenechat.reasoner import (
     ClassTable,
     GeneralisationError,
     Hierarchy,
@@ -174,7 +171,7 @@ class DialogueManager(TableIntents):
         return self._teach_as(utterance, request.name or "")
 
     def _teach_as(self, utterance: str, said_name: str) -> Turn:
-        name = _checked_name(said_name)
+        name = checked_name(said_name)
         individual = self.world.individual
         if not individual:
             return self._turn(
@@ -317,7 +314,7 @@ class DialogueManager(TableIntents):
         return self._turn(utterance, "undo", reply)
 
     def _on_rename(self, utterance: str, request: Request) -> Turn:
-        name, new_name = request.name or "", _checked_name(request.argument or "")
+        name, new_name = request.name or "", checked_name(request.argument or "")
         try:
             old, new = self.memory.rename(name, new_name)
         except UnknownSceneError:
@@ -530,15 +527,3 @@ class DialogueManager(TableIntents):
             except Exception as error:  # noqa: BLE001 - an observer must never end a conversation
                 self._observers.remove(observer)
                 print(f"scenechat: an observer failed and was turned off: {error}", file=sys.stderr)
-
-
-def _checked_name(name: str) -> str:
-    if not name:
-        raise SceneNameError("a scene needs a name: say 'this is a NAME'")
-    if len(name) > MAX_NAME_CHARS:
-        raise SceneNameError(f"a scene name may have at most {MAX_NAME_CHARS} characters")
-    if any("\ud800" <= ch <= "\udfff" for ch in name):
-        raise SceneNameError("that name is not valid UTF-8 text; type it again")
-    if any(not ch.isprintable() for ch in name):
-        raise SceneNameError("a scene name may not contain control characters")
-    return name

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from reasoner import SceneIndividual
+from scenechat.reasoner import SceneIndividual
 
 
 @dataclass(frozen=True, slots=True)

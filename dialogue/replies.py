@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from reasoner import Shoulder
+from scenechat.reasoner import Shoulder
 
 _WORDS: tuple[tuple[float, str], ...] = (
     (0.97, "definitely"),

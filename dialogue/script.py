@@ -13,10 +13,10 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from dialogue.errors import ScriptError
-from dialogue.manager import DialogueManager
-from dialogue.turn import Turn
-from grounding import Frame, FrameError, load_frame, parse_frame_text
+from scenechat.dialogue.errors import ScriptError
+from scenechat.dialogue.manager import DialogueManager
+from scenechat.dialogue.turn import Turn
+from scenechat.grounding import Frame, FrameError, load_frame, parse_frame_text
 
 MAX_SCRIPT_BYTES = 10_000_000
 

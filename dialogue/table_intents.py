@@ -11,14 +11,14 @@ import re
 from collections.abc import Callable
 from dataclasses import replace
 
-from dialogue import replies, table_talk
-from dialogue.choice import Choice
-from dialogue.pending import Pending
-from dialogue.turn import Turn
-from dialogue.understanding import Request, strip_article
-from grounding import Frame, GroundedScene, Resolution, demo_frame, resolve
-from grounding.editing import STEP_M, with_moved, with_object, with_placed, without
-from grounding.referring import relation_named
+from scenechat.dialogue import replies, table_talk
+from scenechat.dialogue.choice import Choice
+from scenechat.dialogue.pending import Pending
+from scenechat.dialogue.turn import Turn
+from scenechat.dialogue.understanding import Request, strip_article
+from scenechat.grounding import Frame, GroundedScene, Resolution, demo_frame, resolve
+from scenechat.grounding.editing import STEP_M, with_moved, with_object, with_placed, without
+from scenechat.grounding.referring import relation_named
 
 
 class TableIntents:

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from dialogue import replies
-from grounding import GroundedScene, PerceivedObject, Related, placement, related_to
-from grounding.referring import relation_named
+from scenechat.dialogue import replies
+from scenechat.grounding import GroundedScene, PerceivedObject, Related, placement, related_to
+from scenechat.grounding.referring import relation_named
 
 DESCRIBE_OBJECTS = 12
 """Objects named in a description before "and N more"."""

@@ -10,8 +10,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, overload
 
-from grounding import GroundedScene
-from reasoner import Hierarchy, SceneClass
+from scenechat.grounding import GroundedScene
+from scenechat.reasoner import Hierarchy, SceneClass
 
 
 @dataclass(frozen=True, slots=True)

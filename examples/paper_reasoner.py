@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import argparse
 
-from reasoner import (
+from scenechat.reasoner import (
     ClassTable,
     SceneIndividual,
     hierarchy_of,

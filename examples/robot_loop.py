@@ -15,8 +15,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from dialogue import IN_MEMORY, DialogueManager, SceneMemory, TurnEvent
-from grounding import Frame, parse_frame
+from scenechat.dialogue import DialogueManager, TurnEvent
+from scenechat.grounding import Frame, parse_frame
+from scenechat.memory import IN_MEMORY, SceneMemory
 
 
 def perceived(cup_x_m: float) -> Frame:
@@ -38,7 +39,7 @@ def main(record: Path | None) -> int:
     robot = DialogueManager(memory, frame=perceived(0.6))
     recorder = None
     if record is not None:
-        from viz.recorder import open_recorder  # noqa: PLC0415 - only when asked
+        from scenechat.viz.recorder import open_recorder  # noqa: PLC0415 - only when asked
 
         recorder = open_recorder(record)
         robot.observe(recorder)

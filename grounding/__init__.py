@@ -4,9 +4,9 @@ Frames are validated once, here, at the boundary (`load_frame`, `parse_frame_tex
 `parse_frame`); `ground` turns a frame into relation degrees and the scene individual (M1).
 """
 
-from grounding.demo import DEFAULT_DEMO_SCENE, DEMO_SCENES, demo_frame
-from grounding.errors import FrameError, GroundingError
-from grounding.frame import (
+from scenechat.grounding.demo import DEFAULT_DEMO_SCENE, DEMO_SCENES, demo_frame
+from scenechat.grounding.errors import FrameError, GroundingError
+from scenechat.grounding.frame import (
     DEFAULT_SIZE_M,
     Frame,
     GivenRelation,
@@ -15,7 +15,7 @@ from grounding.frame import (
     parse_frame,
     parse_frame_text,
 )
-from grounding.referring import (
+from scenechat.grounding.referring import (
     DEFAULT_SYNONYMS,
     Related,
     Resolution,
@@ -24,10 +24,10 @@ from grounding.referring import (
     relation_degrees,
     resolve,
 )
-from grounding.scene import GroundedScene, RelationDegree, ground
-from grounding.spatial import directional_degrees
-from grounding.stream import FrameStream
-from grounding.vocabulary import CONVERSES, GEOMETRIC_RELATIONS, RELATION_LABELS
+from scenechat.grounding.scene import GroundedScene, RelationDegree, ground
+from scenechat.grounding.spatial import directional_degrees
+from scenechat.grounding.stream import FrameStream
+from scenechat.grounding.vocabulary import CONVERSES, GEOMETRIC_RELATIONS, RELATION_LABELS
 
 __all__ = [
     "CONVERSES",

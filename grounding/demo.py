@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from importlib import resources
 
-from grounding.errors import FrameError
-from grounding.frame import Frame, parse_frame_text
+from scenechat.grounding.errors import FrameError
+from scenechat.grounding.frame import Frame, parse_frame_text
 
 DEMO_SCENES: tuple[str, ...] = ("S1", "S2", "S3")
 DEFAULT_DEMO_SCENE = "S1"
@@ -20,5 +20,9 @@ def demo_frame(name: str = DEFAULT_DEMO_SCENE) -> Frame:
     key = name.strip().upper()
     if key not in DEMO_SCENES:
         raise FrameError(f"demo table: no scene {name!r}; the demo has {', '.join(DEMO_SCENES)}")
-    text = resources.files("grounding.demo_tables").joinpath(f"{key}.json").read_text("utf-8")
+    text = (
+        resources.files("scenechat.grounding.demo_tables")
+        .joinpath(f"{key}.json")
+        .read_text("utf-8")
+    )
     return parse_frame_text(text, source=f"demo {key}")

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from grounding.frame import DEFAULT_SIZE_M, Frame, PerceivedObject, Vector3
+from scenechat.grounding.frame import DEFAULT_SIZE_M, Frame, PerceivedObject, Vector3
 
 STEP_M = 0.15
 """How far "move the book left" moves it, and how far from its landmark a new object goes."""

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from reasoner.errors import ScenechatError
+from scenechat.reasoner.errors import ScenechatError
 
 
 class GroundingError(ScenechatError):

@@ -14,8 +14,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from grounding.errors import FrameError
-from grounding.vocabulary import RELATION_LABELS
+from scenechat.grounding.errors import FrameError
+from scenechat.grounding.vocabulary import RELATION_LABELS
 
 DEFAULT_SIZE_M: tuple[float, float, float] = (0.1, 0.1, 0.1)
 """Extents assumed for an object whose frame gives no `size`: a 10 cm cube."""

@@ -18,9 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
-
-from grounding.scene import GroundedScene, RelationDegree
-from grounding.vocabulary import CONVERSES, RELATION_LABELS
+from scenechat.grounding.scene import GroundedScene, RelationDegree
+from scenechat.grounding.vocabulary import CONVERSES, RELATION_LABELS
 
 FloatArray = npt.NDArray[np.float64]
 

@@ -11,11 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-
-from grounding.frame import Frame, GivenRelation
-from grounding.spatial import spatial_relations
-from grounding.vocabulary import CONVERSES, GEOMETRIC_RELATIONS, RELATION_LABELS
-from reasoner import SceneIndividual, scene_individual
+from scenechat.grounding.frame import Frame, GivenRelation
+from scenechat.grounding.spatial import spatial_relations
+from scenechat.grounding.vocabulary import CONVERSES, GEOMETRIC_RELATIONS, RELATION_LABELS
+from scenechat.reasoner import SceneIndividual, scene_individual
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]

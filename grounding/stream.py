@@ -14,8 +14,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TextIO
 
-from grounding.errors import FrameError
-from grounding.frame import Frame, parse_frame_text
+from scenechat.grounding.errors import FrameError
+from scenechat.grounding.frame import Frame, parse_frame_text
 
 MAX_LINE_CHARS = 10_000_000
 POLL_S = 0.05

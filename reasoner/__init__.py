@@ -10,8 +10,8 @@ surface is what this module exports; everything else is implementation.
   form)
 """
 
-from reasoner.class_table import ClassTable, lacking_counts, ranked, recognition_degrees
-from reasoner.errors import (
+from scenechat.reasoner.class_table import ClassTable, lacking_counts, ranked, recognition_degrees
+from scenechat.reasoner.errors import (
     EmptySceneError,
     FuzzinessError,
     GeneralisationError,
@@ -19,8 +19,9 @@ from reasoner.errors import (
     ReasonerError,
     ScenechatError,
     ShoulderError,
+    ThresholdError,
 )
-from reasoner.hierarchy import (
+from scenechat.reasoner.hierarchy import (
     Hierarchy,
     chain_degree,
     extended,
@@ -28,8 +29,8 @@ from reasoner.hierarchy import (
     pairs_with,
     reduced,
 )
-from reasoner.individual import SceneIndividual, feature_name
-from reasoner.scene_class import (
+from scenechat.reasoner.individual import SceneIndividual, feature_name
+from scenechat.reasoner.scene_class import (
     DEFAULT_FUZZINESS,
     SceneClass,
     check_fuzziness,
@@ -37,9 +38,9 @@ from reasoner.scene_class import (
     generalised_class,
     learn_class,
 )
-from reasoner.shoulder import Shoulder, shoulder_values
-from reasoner.sigma_count import scene_individual, sigma_counts
-from reasoner.subsumption import shoulder_gap, subsumption_degree, subsumptions_of
+from scenechat.reasoner.shoulder import Shoulder, shoulder_values
+from scenechat.reasoner.sigma_count import scene_individual, sigma_counts
+from scenechat.reasoner.subsumption import shoulder_gap, subsumption_degree, subsumptions_of
 
 DEFAULT_THRESHOLD = 0.97
 """theta: the paper counts a scene as recognised from this degree on."""
@@ -59,6 +60,7 @@ __all__ = [
     "ScenechatError",
     "Shoulder",
     "ShoulderError",
+    "ThresholdError",
     "chain_degree",
     "check_fuzziness",
     "check_threshold",

@@ -20,10 +20,9 @@ from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
-
-from reasoner.individual import SceneIndividual
-from reasoner.scene_class import SceneClass
-from reasoner.shoulder import Shoulder, shoulder_values
+from scenechat.reasoner.individual import SceneIndividual
+from scenechat.reasoner.scene_class import SceneClass
+from scenechat.reasoner.shoulder import Shoulder, shoulder_values
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]

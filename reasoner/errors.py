@@ -25,7 +25,11 @@ class IndividualError(ReasonerError, ValueError):
 
 
 class FuzzinessError(ReasonerError, ValueError):
-    """A fuzziness or threshold parameter lies outside its range."""
+    """The fuzziness phi of new classes lies outside (0, 1]."""
+
+
+class ThresholdError(ReasonerError, ValueError):
+    """The recognition threshold theta lies outside (0, 1]."""
 
 
 class EmptySceneError(ReasonerError, ValueError):

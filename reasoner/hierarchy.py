@@ -14,9 +14,8 @@ from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
-
-from reasoner.class_table import ClassTable
-from reasoner.subsumption import subsumptions_of
+from scenechat.reasoner.class_table import ClassTable
+from scenechat.reasoner.subsumption import subsumptions_of
 
 Pair = tuple[str, str]
 IntArray = npt.NDArray[np.int64]

@@ -10,7 +10,7 @@ import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 
-from reasoner.errors import IndividualError
+from scenechat.reasoner.errors import IndividualError
 
 
 def feature_name(type_name: str, relation_label: str) -> str:

@@ -12,9 +12,14 @@ import math
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
-from reasoner.errors import EmptySceneError, FuzzinessError, GeneralisationError
-from reasoner.individual import SceneIndividual
-from reasoner.shoulder import Shoulder
+from scenechat.reasoner.errors import (
+    EmptySceneError,
+    FuzzinessError,
+    GeneralisationError,
+    ThresholdError,
+)
+from scenechat.reasoner.individual import SceneIndividual
+from scenechat.reasoner.shoulder import Shoulder
 
 DEFAULT_FUZZINESS = 0.5
 """phi of the paper's 2017 experiments; fuzzy_sit later used 0.4 and 0.7."""
@@ -59,7 +64,7 @@ def check_fuzziness(fuzziness: float) -> float:
 def check_threshold(threshold: float) -> float:
     """theta must lie in (0, 1]: a threshold of 0 would recognise every scene as everything."""
     if not (math.isfinite(threshold) and 0.0 < threshold <= 1.0):
-        raise FuzzinessError(f"threshold must be a number in (0, 1], got {threshold!r}")
+        raise ThresholdError(f"threshold must be a number in (0, 1], got {threshold!r}")
     return threshold
 
 

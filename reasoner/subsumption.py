@@ -24,10 +24,9 @@ from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
-
-from reasoner.class_table import ClassTable
-from reasoner.scene_class import SceneClass
-from reasoner.shoulder import shoulder_left_limits, shoulder_right_limits, shoulder_values
+from scenechat.reasoner.class_table import ClassTable
+from scenechat.reasoner.scene_class import SceneClass
+from scenechat.reasoner.shoulder import shoulder_left_limits, shoulder_right_limits, shoulder_values
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import pytest
-
-from dialogue import IN_MEMORY, DialogueManager, SceneMemory, TurnEvent, understand
-from grounding import demo_frame, parse_frame
-from reasoner import Shoulder
+from scenechat.dialogue import DialogueManager, TurnEvent, understand
+from scenechat.grounding import demo_frame, parse_frame
+from scenechat.memory import IN_MEMORY, SceneMemory
+from scenechat.reasoner import Shoulder
 
 
 @pytest.fixture

@@ -8,8 +8,9 @@ import signal
 import time
 from pathlib import Path
 
-from dialogue import SceneMemory
-from reasoner import ClassTable, hierarchy_of
+from scenechat.memory import SceneMemory
+from scenechat.reasoner import ClassTable, hierarchy_of
+
 from tests.conftest import start_scenechat
 
 SCENES = 40
@@ -101,7 +102,7 @@ def test_a_process_sees_what_another_taught_before_it_answers(tmp_path: Path) ->
     memory_path = tmp_path / "memory.sqlite"
     mine = SceneMemory.open(memory_path)
     other = SceneMemory.open(memory_path)
-    from reasoner import SceneIndividual  # noqa: PLC0415
+    from scenechat.reasoner import SceneIndividual  # noqa: PLC0415
 
     other.learn("desk", SceneIndividual.of({"hasBookRight": 0.8}))
     assert mine.names() == ()

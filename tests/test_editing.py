@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import pytest
-
-from dialogue import IN_MEMORY, DialogueManager, SceneMemory
-from grounding import demo_frame
-from grounding.editing import STEP_M, with_moved, with_object, with_placed, without
+from scenechat.dialogue import DialogueManager
+from scenechat.grounding import demo_frame
+from scenechat.grounding.editing import STEP_M, with_moved, with_object, with_placed, without
+from scenechat.memory import IN_MEMORY, SceneMemory
 
 
 def test_a_new_object_goes_a_step_beyond_its_landmark_and_gets_a_fresh_id() -> None:
@@ -29,7 +29,7 @@ def test_moving_and_removing() -> None:
 
 
 def test_only_the_demo_table_can_be_edited() -> None:
-    from grounding import parse_frame  # noqa: PLC0415
+    from scenechat.grounding import parse_frame  # noqa: PLC0415
 
     frame = parse_frame(
         {"objects": [{"id": "A", "types": {"Cup": 1}, "position": [0, 0, 0]}]}, source="camera.json"

@@ -6,8 +6,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+from scenechat.viz.reading import transcript
+
 from tests.conftest import EXAMPLES
-from viz.reading import transcript
 
 
 def run_example(name: str, *arguments: str, cwd: Path) -> str:

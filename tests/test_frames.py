@@ -6,8 +6,14 @@ import json
 from pathlib import Path
 
 import pytest
+from scenechat.grounding import (
+    DEFAULT_SIZE_M,
+    FrameError,
+    load_frame,
+    parse_frame,
+    parse_frame_text,
+)
 
-from grounding import DEFAULT_SIZE_M, FrameError, load_frame, parse_frame, parse_frame_text
 from tests.conftest import EXAMPLES
 
 GOOD_OBJECT = {"id": "B", "types": {"Book": 1.0}, "position": [0.0, 0.4, 0.02]}

@@ -8,17 +8,9 @@ from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-from dialogue import (
-    IN_MEMORY,
-    DialogueManager,
-    SceneMemory,
-    ScriptError,
-    parse_script,
-    play,
-    understand,
-)
-from grounding import FrameError, demo_frame, parse_frame, parse_frame_text
+from scenechat.dialogue import DialogueManager, ScriptError, parse_script, play, understand
+from scenechat.grounding import FrameError, demo_frame, parse_frame, parse_frame_text
+from scenechat.memory import IN_MEMORY, SceneMemory
 
 WORDS = st.sampled_from(
     [

@@ -9,10 +9,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from scenechat.memory import IN_MEMORY, SceneMemory
+from scenechat.memory.fuzzydl_export import example_name, scene_identifiers, write_knowledge_base
+from scenechat.reasoner import ClassTable, SceneIndividual, recognition_degrees
 
-from dialogue import IN_MEMORY, SceneMemory
-from dialogue.fuzzydl_export import example_name, scene_identifiers, write_knowledge_base
-from reasoner import ClassTable, SceneIndividual, recognition_degrees
 from tests.conftest import scenechat
 
 CONFIG = """[DEFAULT]

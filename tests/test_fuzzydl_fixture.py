@@ -15,8 +15,8 @@ from functools import cache
 from typing import Any
 
 import pytest
+from scenechat.reasoner import ClassTable, SceneClass, SceneIndividual, recognition_degrees
 
-from reasoner import ClassTable, SceneClass, SceneIndividual, recognition_degrees
 from tests.conftest import DATA
 
 TOLERANCE = 0.004

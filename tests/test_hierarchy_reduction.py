@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import pytest
-
-from reasoner import chain_degree, reduced
+from scenechat.reasoner import chain_degree, reduced
 
 
 def test_a_crisp_chain_hides_the_shortcut() -> None:

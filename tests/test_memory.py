@@ -9,8 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
-
-from dialogue import (
+from scenechat.memory import (
     IN_MEMORY,
     MemoryFileError,
     SceneMemory,
@@ -18,7 +17,7 @@ from dialogue import (
     Undone,
     UnknownSceneError,
 )
-from reasoner import SceneIndividual, Shoulder
+from scenechat.reasoner import SceneIndividual, Shoulder
 
 S1 = SceneIndividual.of({"hasBookRight": 0.8})
 S2 = SceneIndividual.of({"hasBookRight": 1.2, "hasCupRight": 0.5})
@@ -59,8 +58,8 @@ def test_a_learned_scene_is_committed_before_learn_returns(tmp_path: Path) -> No
     path = tmp_path / "memory.sqlite"
     program = (
         "import os, sys\n"
-        "from dialogue import SceneMemory\n"
-        "from reasoner import SceneIndividual, Shoulder\n"
+        "from scenechat.memory import SceneMemory\n"
+        "from scenechat.reasoner import SceneIndividual, Shoulder\n"
         f"m = SceneMemory.open({str(path)!r})\n"
         "m.learn('desk', SceneIndividual.of({'hasBookRight': 0.8}))\n"
         "os.kill(os.getpid(), 9)\n"
@@ -216,7 +215,7 @@ def test_an_older_memory_is_migrated_after_a_copy_is_kept(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """The migration path, exercised with a schema 3 that adds a column (test-only)."""
-    import dialogue.memory_file as store  # noqa: PLC0415
+    import scenechat.memory.memory_file as store  # noqa: PLC0415
 
     path = tmp_path / "m.sqlite"
     taught(path).close()

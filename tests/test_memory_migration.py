@@ -12,9 +12,9 @@ import sqlite3
 from pathlib import Path
 
 import pytest
+from scenechat.memory import SceneMemory, Undone
+from scenechat.reasoner import ClassTable, Shoulder, hierarchy_of
 
-from dialogue import SceneMemory, Undone
-from reasoner import ClassTable, Shoulder, hierarchy_of
 from tests.conftest import DATA, scenechat
 
 

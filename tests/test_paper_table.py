@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from reasoner import (
+from scenechat.reasoner import (
     ClassTable,
     SceneIndividual,
     hierarchy_of,

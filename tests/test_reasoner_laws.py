@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from reasoner import (
+from scenechat.reasoner import (
     ClassTable,
     Hierarchy,
     SceneClass,
@@ -25,6 +24,7 @@ from reasoner import (
     sigma_counts,
     subsumption_degree,
 )
+
 from tests import strategies as sst
 
 EPSILON = 1e-9

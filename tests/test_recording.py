@@ -13,9 +13,13 @@ from pathlib import Path
 
 import pytest
 from rerun.chunk import RrdReader
+from scenechat.dialogue import DialogueManager
+from scenechat.grounding import demo_frame
+from scenechat.memory import IN_MEMORY, SceneMemory
+from scenechat.viz import paths, turn_logging
+from scenechat.viz.reading import entity_rows, transcript
+from scenechat.viz.recorder import open_recorder
 
-from dialogue import IN_MEMORY, DialogueManager, SceneMemory
-from grounding import demo_frame
 from tests.conftest import (
     EXAMPLES,
     SCENECHAT,
@@ -24,9 +28,6 @@ from tests.conftest import (
     scenechat,
     start_scenechat,
 )
-from viz import paths, turn_logging
-from viz.reading import entity_rows, transcript
-from viz.recorder import open_recorder
 
 
 @pytest.fixture(scope="module")

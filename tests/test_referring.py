@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import pytest
-
-from grounding import demo_frame, ground, parse_frame, placement, related_to, resolve
+from scenechat.grounding import demo_frame, ground, parse_frame, placement, related_to, resolve
 
 
 def test_a_type_word_finds_every_object_of_that_type_best_first() -> None:

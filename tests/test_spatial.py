@@ -9,9 +9,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-
-from grounding import ground, parse_frame
-from grounding.spatial import (
+from scenechat.grounding import ground, parse_frame
+from scenechat.grounding.spatial import (
     above_degrees,
     directional_degrees,
     near_degrees,

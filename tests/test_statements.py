@@ -5,8 +5,14 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
-
-from grounding import CONVERSES, GroundedScene, RelationDegree, demo_frame, ground, parse_frame
+from scenechat.grounding import (
+    CONVERSES,
+    GroundedScene,
+    RelationDegree,
+    demo_frame,
+    ground,
+    parse_frame,
+)
 
 
 def said(statements: list[RelationDegree]) -> list[tuple[str, str, str, float]]:

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from dialogue import table_talk
-from grounding import demo_frame, ground, parse_frame
+from scenechat.dialogue import table_talk
+from scenechat.grounding import demo_frame, ground, parse_frame
 
 
 def test_an_object_is_located_by_every_relation_it_is_in_strongest_first() -> None:

@@ -15,7 +15,7 @@ import pytest
 from prompt_toolkit.completion import CompleteEvent
 from prompt_toolkit.document import Document
 
-from dialogue.terminal import SceneCompleter
+from scenechat.terminal import SceneCompleter
 
 
 class Terminal:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from viz import paths
+from scenechat.viz import paths
 
 
 def default_blueprint() -> Any:

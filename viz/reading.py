@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from viz import paths
+from scenechat.viz import paths
 
 
 @dataclass(frozen=True, slots=True)

@@ -17,10 +17,10 @@ import uuid
 from pathlib import Path
 from typing import Any
 
-from dialogue.turn import TurnEvent
-from viz import paths
-from viz.blueprint import default_blueprint
-from viz.turn_logging import LoggingOptions, RecordingState, log_turn
+from scenechat.dialogue.turn import TurnEvent
+from scenechat.viz import paths
+from scenechat.viz.blueprint import default_blueprint
+from scenechat.viz.turn_logging import LoggingOptions, RecordingState, log_turn
 
 TURN_TIMEOUT_S = 30.0
 """How long a turn waits for its data to reach the file before the recorder gives up."""

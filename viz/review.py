@@ -10,8 +10,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-from viz import paths
-from viz.reading import entity_paths, entity_rows, transcript
+from scenechat.viz import paths
+from scenechat.viz.reading import entity_paths, entity_rows, transcript
 
 LOOPBACK = "127.0.0.1"
 

@@ -8,11 +8,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-
-from dialogue.turn import TurnEvent
-from grounding import GroundedScene
-from reasoner import SceneClass, reduced
-from viz import paths
+from scenechat.dialogue.turn import TurnEvent
+from scenechat.grounding import GroundedScene
+from scenechat.reasoner import SceneClass, reduced
+from scenechat.viz import paths
 
 _PALETTE = (
     (66, 133, 244),

@@ -12,8 +12,7 @@ from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
-
-from dialogue.pair_blocks import read_pairs
+from scenechat.memory.pair_blocks import read_pairs
 
 IntArray = npt.NDArray[np.int64]
 _T = TypeVar("_T", bound=np.generic)
@@ -27,7 +26,7 @@ class PairBuffer:
 
     @classmethod
     def load(cls, connection: sqlite3.Connection) -> PairBuffer:
-        """The stored hierarchy (dialogue/pair_blocks.py), ready to grow."""
+        """The stored hierarchy (memory/pair_blocks.py), ready to grow."""
         return cls(*read_pairs(connection))
 
     def __len__(self) -> int:

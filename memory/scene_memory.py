@@ -8,7 +8,7 @@ a file that is not a scenechat memory is refused and left byte-for-byte as it wa
 The reasoner's view (a `ClassTable` and the sparse hierarchy) is kept in step with the file and
 updated incrementally: one class against all others per change, never the whole hierarchy.
 
-The file itself (schema, checks before opening, upgrades) is dialogue/memory_file.py;
+The file itself (schema, checks before opening, upgrades) is memory/memory_file.py;
 forgetting only marks a scene, so undo can bring it back, and its pairs leave the hierarchy.
 """
 
@@ -22,21 +22,22 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from dialogue.errors import (
+from scenechat.memory.errors import (
     MemoryFileError,
     MemoryInUseError,
     SceneNameError,
     UnknownSceneError,
 )
-from dialogue.memory_file import (
+from scenechat.memory.memory_file import (
     MemorySettings,
     connect,
     prepare,
     read_settings,
 )
-from dialogue.pair_blocks import drop_blocks, write_block
-from dialogue.pair_buffer import PairBuffer
-from reasoner import (
+from scenechat.memory.pair_blocks import drop_blocks, write_block
+from scenechat.memory.pair_buffer import PairBuffer
+from scenechat.memory.scene_names import checked_name
+from scenechat.reasoner import (
     ClassTable,
     Hierarchy,
     ScenechatError,
@@ -201,6 +202,7 @@ class SceneMemory:
             table, new_pairs, learned = self._table, {}, []
             spelling = dict(self._spelling)
             for name, example in todo:
+                checked_name(name)
                 if name.casefold() in spelling:
                     raise SceneNameError(f"a scene called {spelling[name.casefold()]!r} exists")
                 spelling[name.casefold()] = name
@@ -261,6 +263,7 @@ class SceneMemory:
         """Rename a scene; returns (old, new) once committed. Degrees do not change."""
         with self._transaction():
             old = self.resolve(name)
+            checked_name(new_name)
             taken = self._spelling.get(new_name.casefold())
             if taken is not None and taken != old:
                 raise SceneNameError(f"a scene called {taken!r} exists already")

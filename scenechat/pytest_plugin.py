@@ -15,10 +15,10 @@ from typing import Any
 
 import pytest
 
-from dialogue.manager import DialogueManager
-from dialogue.memory import SceneMemory
-from dialogue.memory_file import IN_MEMORY
-from dialogue.script import Failure, play
+from scenechat.dialogue.manager import DialogueManager
+from scenechat.dialogue.script import Failure, play
+from scenechat.memory.memory_file import IN_MEMORY
+from scenechat.memory.scene_memory import SceneMemory
 
 SUFFIX = ".dialogue"
 

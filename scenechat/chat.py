@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 from typing import TextIO
 
-from dialogue.manager import DialogueManager
-from dialogue.turn import Turn
+from scenechat.dialogue.manager import DialogueManager
+from scenechat.dialogue.turn import Turn
 
 PROMPT = "you> "
 
@@ -43,7 +43,7 @@ def chat(
     out = stdout or sys.stdout
     terminal = None
     if source is sys.stdin and source.isatty() and out.isatty() and not as_json:
-        from dialogue.terminal import TerminalInput  # noqa: PLC0415 - only for a real terminal
+        from scenechat.terminal import TerminalInput  # noqa: PLC0415 - only for a real terminal
 
         terminal = TerminalInput(
             prompt=PROMPT,

@@ -19,8 +19,8 @@ import re
 from collections.abc import Iterator
 from pathlib import Path
 
-from dialogue.errors import DialogueError
-from dialogue.memory import SceneMemory
+from scenechat.memory.errors import ExportError
+from scenechat.memory.scene_memory import SceneMemory
 
 RANGE_FLOOR = 100.0
 """Datatype ranges run from 0 to at least this (fuzzyDL needs a bounded range)."""
@@ -58,7 +58,7 @@ def write_knowledge_base(memory: SceneMemory, path: Path) -> int:
     try:
         path.write_text(knowledge_base(memory), encoding="utf-8")
     except OSError as error:
-        raise DialogueError(f"cannot write {path} ({error.strerror})") from None
+        raise ExportError(f"cannot write {path} ({error.strerror})") from None
     return len(memory)
 
 

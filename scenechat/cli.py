@@ -15,28 +15,17 @@ import importlib.metadata
 import json
 import os
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TextIO
 
-from dialogue import hooks, paths
-from dialogue.chat import chat
-from dialogue.errors import DialogueError
-from dialogue.fuzzydl_export import write_knowledge_base
-from dialogue.manager import DialogueManager
-from dialogue.memory import SceneMemory
-from dialogue.memory_file import IN_MEMORY
-from dialogue.script import ScriptResult, play
-from dialogue.turn import Turn
-from grounding import (
-    DEFAULT_DEMO_SCENE,
-    DEFAULT_SYNONYMS,
-    Frame,
-    FrameStream,
-    demo_frame,
-    load_frame,
-)
-from reasoner import ScenechatError
+from scenechat import paths
+from scenechat.chat import chat
+from scenechat.dialogue import ScriptResult, Turn, play
+from scenechat.errors import UsageError
+from scenechat.memory import IN_MEMORY, SceneMemory, write_knowledge_base
+from scenechat.reasoner import ScenechatError
+from scenechat.session import Percepts, Session
 
 USAGE_ERROR = 2
 EXPECTATION_FAILED = 1
@@ -73,9 +62,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 # -- commands ------------------------------------------------------------------------------
 def _chat(options: argparse.Namespace) -> int:
-    percepts = _Percepts(options.percepts)
+    percepts = Percepts(options.percepts)
     speech = _terminal() if options.percepts == "-" else None
-    with percepts, _Session(options, percepts) as session:
+    with percepts, Session(options, percepts) as session:
         return chat(
             session.manager,
             percepts=percepts.description,
@@ -86,9 +75,9 @@ def _chat(options: argparse.Namespace) -> int:
 
 
 def _run(options: argparse.Namespace) -> int:
-    percepts = _Percepts(options.percepts)
+    percepts = Percepts(options.percepts)
     failed = 0
-    with percepts, _Session(options, percepts) as session:
+    with percepts, Session(options, percepts) as session:
         for script in options.scripts:
             result = play(
                 session.manager,
@@ -102,17 +91,15 @@ def _run(options: argparse.Namespace) -> int:
 
 
 def _review(options: argparse.Namespace) -> int:
-    review = hooks.plugin("review")
-    if review is None:
-        raise DialogueError("the recording plugin (viz) is not installed; reinstall scenechat")
-    status: int = review(Path(options.recording), web=options.web, port=options.port)  # type: ignore[assignment]
-    return status
+    from scenechat.viz.review import review  # noqa: PLC0415 - only this command reads recordings
+
+    return review(Path(options.recording), web=options.web, port=options.port)
 
 
 def _export(options: argparse.Namespace) -> int:
     memory_path = options.memory or str(paths.default_memory())
     if memory_path != IN_MEMORY and not Path(memory_path).is_file():
-        raise DialogueError(f"memory {memory_path}: no such file; nothing to export")
+        raise UsageError(f"memory {memory_path}: no such file; nothing to export")
     memory = SceneMemory.open(memory_path)
     try:
         count = write_knowledge_base(memory, Path(options.fuzzydl))
@@ -122,133 +109,12 @@ def _export(options: argparse.Namespace) -> int:
     return 0
 
 
-# -- pieces --------------------------------------------------------------------------------
-class _Session:
-    """The memory, the manager and the recorder of one command, closed in the right order."""
-
-    def __init__(self, options: argparse.Namespace, percepts: _Percepts) -> None:
-        memory_path = options.memory or str(paths.default_memory())
-        if options.memory is None:
-            paths.default_memory().parent.mkdir(parents=True, exist_ok=True)
-        self.memory = SceneMemory.open(
-            memory_path, fuzziness=options.fuzziness, threshold=options.threshold
-        )
-        for note in self.memory.overridden():
-            print(f"scenechat: {note}", file=sys.stderr)
-        if self.memory.upgrade_backup is not None:
-            print(
-                f"scenechat: memory {memory_path} was upgraded for this version; the file as it"
-                f" was is kept as {self.memory.upgrade_backup}",
-                file=sys.stderr,
-            )
-        self.manager = DialogueManager(
-            self.memory,
-            frame=percepts.frame,
-            feed=percepts.feed,
-            synonyms={**DEFAULT_SYNONYMS, **_synonyms(options.synonyms)},
-        )
-        self.recorder = _recorder(options)
-        if self.recorder is not None:
-            self.manager.observe(self.recorder)
-
-    def __enter__(self) -> _Session:
-        return self
-
-    def __exit__(self, *_: object) -> None:
-        if self.recorder is not None:
-            self.recorder.close()
-        self.memory.close()
-
-
-def _recorder(options: argparse.Namespace) -> hooks.Recording | None:
-    connect = getattr(options, "connect", None)
-    if options.no_record and connect is None:
-        return None
-    factory = hooks.recorder_factory()
-    if factory is None:
-        print("scenechat: recording plugin not installed; not recording", file=sys.stderr)
-        return None
-    path = None if options.no_record else Path(options.record or paths.default_recording())
-    return factory(
-        path,
-        connect_url=connect,
-        arrows_above=options.arrows_above,
-        degree_plots=options.degree_plots,
-    )
-
-
-STREAM_SUFFIXES = (".jsonl", ".ndjson")
-FIRST_FRAME_WAIT_S = 2.0
-
-
-class _Percepts:
-    """Where the percepts come from: the demo table, a frame file, or a stream of frames.
-
-    `--percepts FILE.json` is one frame; `FILE.jsonl` (or `.ndjson`) is a JSON Lines stream,
-    followed as it grows; `-` is a stream on standard input.
-    """
-
-    def __init__(self, option: str | None) -> None:
-        self.stream: FrameStream | None = None
-        if option is None:
-            self.frame = demo_frame(DEFAULT_DEMO_SCENE)
-            self.description = f"the demo table (the paper's scene {DEFAULT_DEMO_SCENE})"
-            return
-        if option == "-" or option.endswith(STREAM_SUFFIXES):
-            self.stream = (
-                FrameStream(sys.stdin, name="<stdin>", follow=False, report=_report_percepts)
-                if option == "-"
-                else FrameStream.from_path(Path(option), report=_report_percepts)
-            )
-            self.stream.wait_for_first(FIRST_FRAME_WAIT_S)
-            self.frame = self.stream.latest() or Frame(objects=(), relations=None, source=option)
-            where = "on standard input" if option == "-" else option
-            self.description = f"the stream {where}"
-            return
-        self.frame = load_frame(Path(option))
-        self.description = f"the frame in {option}"
-
-    @property
-    def feed(self) -> Callable[[], Frame | None] | None:
-        return self.stream.latest if self.stream is not None else None
-
-    def __enter__(self) -> _Percepts:
-        return self
-
-    def __exit__(self, *_: object) -> None:
-        if self.stream is not None:
-            self.stream.close()
-
-
-def _synonyms(option: str | None) -> dict[str, str]:
-    """Words for types from a JSON file such as {"mug": "Cup", "tome": "Book"}."""
-    if option is None:
-        return {}
-    path = Path(option)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise DialogueError(f"synonyms {path}: cannot be read as JSON ({error})") from None
-    if not isinstance(data, dict) or not all(
-        isinstance(k, str) and isinstance(v, str) and v[:1].isupper() and v.isalnum()
-        for k, v in data.items()
-    ):
-        raise DialogueError(
-            f'synonyms {path}: expected an object of words to type names, such as {{"mug": "Cup"}}'
-        )
-    return {k.casefold(): v for k, v in data.items()}
-
-
-def _report_percepts(message: str) -> None:
-    print(f"scenechat: {message}", file=sys.stderr, flush=True)
-
-
 def _terminal() -> TextIO:
     """What the person types, when standard input carries the percepts."""
     try:
         return open("/dev/tty", encoding="utf-8", errors="surrogateescape")
     except OSError:
-        raise DialogueError(
+        raise UsageError(
             "with --percepts -, standard input carries the frames and what you say is read "
             "from the terminal, but there is none; use a .jsonl file for the frames instead"
         ) from None

@@ -14,7 +14,7 @@ Schema (version 2):
     pair_blocks(id, scene_id, sub, sup, degrees)        the hierarchy, one block per scene
     acts(id, kind, scene_id, payload, at)    the undo log: learn, widen, forget, rename
 
-The hierarchy is one block of packed arrays per scene (dialogue/pair_blocks.py), written
+The hierarchy is one block of packed arrays per scene (memory/pair_blocks.py), written
 whenever a scene becomes live or its class changes. Schema 1 kept one row per pair; its
 migration puts each pair in the block of the later-learned of its two scenes.
 """
@@ -27,9 +27,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from dialogue.errors import MemoryFileError
-from dialogue.pair_blocks import write_block
-from reasoner import DEFAULT_FUZZINESS, DEFAULT_THRESHOLD
+from scenechat.memory.errors import MemoryFileError
+from scenechat.memory.pair_blocks import write_block
+from scenechat.reasoner import DEFAULT_FUZZINESS, DEFAULT_THRESHOLD
 
 SCHEMA_VERSION = 2
 Step = str | Callable[[sqlite3.Connection], None]
