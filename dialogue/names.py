@@ -23,14 +23,13 @@ class NameMatch:
 
     name: str | None
     candidates: tuple[str, ...] = ()
-    exact: bool = False
 
 
 def match_name(said: str, known: Sequence[str]) -> NameMatch:
     folded = said.casefold()
     for name in known:
         if name.casefold() == folded:
-            return NameMatch(name, exact=True)
+            return NameMatch(name)
     if not known or not said.strip():
         return NameMatch(None)
     from rapidfuzz import fuzz, process  # noqa: PLC0415 - loaded on the first fuzzy match

@@ -78,6 +78,13 @@ def dropped_text(before: Mapping[str, Shoulder], after: Mapping[str, Shoulder]) 
     return f" (no longer {joined(dropped)})" if dropped else ""
 
 
+GOODBYE = "Goodbye. I keep what I learned."
+NOT_UNDERSTOOD = "I did not understand that. Say 'help' to hear what I understand."
+OUT_OF_DOMAIN = (
+    "That is not something I can do: I learn and recognise table scenes. Show me a table and "
+    "say 'this is a ...', or ask 'what does this look like?'. Say 'help' for more."
+)
+
 HELP = """I understand:
   this is a NAME / call this a NAME      learn the scene in front of me as NAME
   what does this look like? / what is this?   recognise it against what I know

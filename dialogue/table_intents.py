@@ -1,216 +1,193 @@
-"""The table intents: describe, locate, the demo table's edits, and "which one do you mean?".
+"""The intents about the table: describe, locate, and the demo table's edits.
 
-A part of the dialogue manager kept apart because it talks about the percepts rather than the
-memory: it reads `world` and may replace it (the demo table is the paper's simulator, in
-words), and it never touches learned scenes. `DialogueManager` provides the state and `_turn`.
+They talk about the percepts rather than the memory: they read the world and, on an editable
+source (the demo table, the paper's simulator in words), replace it; they never touch learned
+scenes. "Which one do you mean?" is asked here and answered in answers.py.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
-from dataclasses import replace
 
 from scenechat.dialogue import replies, table_talk
 from scenechat.dialogue.choice import Choice
-from scenechat.dialogue.pending import Pending
+from scenechat.dialogue.context import Context
+from scenechat.dialogue.questions import ConfirmReading
+from scenechat.dialogue.request import EditAction, Request
 from scenechat.dialogue.turn import Turn
-from scenechat.dialogue.understanding import Request, strip_article
-from scenechat.grounding import Frame, GroundedScene, Resolution, demo_frame, resolve
+from scenechat.grounding import Resolution, demo_frame, resolve
 from scenechat.grounding.editing import STEP_M, with_moved, with_object, with_placed, without
-from scenechat.grounding.referring import relation_named
 
 
-class TableIntents:
-    """Intent handlers about the table, mixed into `DialogueManager`."""
+def describe(ctx: Context, utterance: str, _: Request) -> Turn:
+    reply = table_talk.description(ctx.world)
+    return ctx.turn(utterance, "describe", reply, scene=ctx.individual)
 
-    world: GroundedScene
-    synonyms: dict[str, str]
-    _pending: Pending | None
-    _choice: Choice | None
-    _chosen: tuple[str, str] | None  # (phrase, object id) while a question is re-answered
 
-    # the manager's methods these handlers call
-    set_frame: Callable[[Frame], None]
-    _answer: Callable[[str], Turn]
-    _turn: Callable[..., Turn]
+def locate(ctx: Context, utterance: str, request: Request) -> Turn:
+    """ "where is the cup?" (`object`) or "what is left of the book?" (`relation`, `landmark`)."""
+    phrase = request.object or request.landmark or ""
+    relation = request.relation if request.object is None else None
+    found = resolve(ctx.world, phrase, synonyms=ctx.synonyms)
+    if found.plural and len(found.candidates) > 1:  # all of them, not one to choose
+        said = _spoken(ctx, phrase)
+        if relation:  # "what is near the books?": near any of them
+            reply = table_talk.related(ctx.world, relation, found.candidates, said=said)
+        else:  # "where are the cups?"
+            reply = table_talk.locations(ctx.world, found.candidates, phrase=said)
+        return ctx.turn(utterance, "locate", reply)
+    referred = referred_object(ctx, utterance, "locate", phrase, found)
+    if isinstance(referred, Turn):
+        return referred
+    object_id, degree = referred
+    if relation:
+        reply = table_talk.related(ctx.world, relation, [referred], said=object_id)
+    else:
+        reply = table_talk.location(
+            ctx.world, object_id, degree=degree, phrase=_spoken(ctx, phrase)
+        )
+    return ctx.turn(utterance, "locate", reply)
 
-    def _on_edit(self, utterance: str, request: Request) -> Turn:
-        scene = request.argument or ""
-        self.set_frame(demo_frame(scene))
-        return self._turn(
+
+def _spoken(ctx: Context, phrase: str) -> str:
+    """The phrase as a reply repeats it: "the cups", but an id as it is ("C2")."""
+    ids = {object_id.casefold() for object_id in ctx.world.frame.object_ids()}
+    return phrase if phrase.casefold() in ids else f"the {phrase}"
+
+
+def referred_object(
+    ctx: Context, utterance: str, intent: str, phrase: str, found: Resolution | None = None
+) -> tuple[str, float] | Turn:
+    """The object a phrase refers to with its degree, or the turn that asks or says why not
+    (`found`: the phrase already resolved, when the caller needed that first)."""
+    if found is None:
+        found = resolve(ctx.world, phrase, synonyms=ctx.synonyms)
+    if ctx.chosen is not None and ctx.chosen[0] == phrase:
+        chosen = [c for c in found.candidates if c[0] == ctx.chosen[1]]
+        if chosen:
+            return chosen[0]
+    if not found.candidates:
+        return _not_found(ctx, utterance, intent, phrase, found)
+    if found.ambiguous:
+        return _which(ctx, utterance, phrase, found)
+    return found.candidates[0]
+
+
+def _not_found(ctx: Context, utterance: str, intent: str, phrase: str, found: Resolution) -> Turn:
+    if found.unknown_word is None:
+        return ctx.turn(utterance, intent, f"I see no {phrase} here.")
+    if not found.unknown_word:
+        reply = "Which object? Name it by its id or type, as in 'where is the cup?'."
+        return ctx.turn(utterance, intent, reply)
+    reply = f"I don't know what {found.unknown_word!r} is."
+    if found.suggestion is None:
+        reply = reply[:-1] + ": no object on the table has that id or type."
+    else:
+        said = re.sub(
+            rf"\b{re.escape(found.unknown_word)}\b",
+            found.suggestion.lower(),
+            utterance,
+            count=1,
+            flags=re.IGNORECASE,
+        )
+        ctx.ask(ConfirmReading(said))
+        reply += f" Did you mean {found.suggestion!r}? (yes/no)"
+    return ctx.turn(utterance, intent, reply)
+
+
+def _which(ctx: Context, utterance: str, phrase: str, found: Resolution) -> Turn:
+    offered = found.candidates[:3]
+    ctx.ask(Choice(utterance, phrase, tuple(i for i, _ in offered)))
+    options = replies.alternatives([f"{i} ({replies.degree_text(d)})" for i, d in offered])
+    return ctx.turn(utterance, "clarify", f"Which one do you mean: {options}?")
+
+
+# -- the demo table as a simulator -------------------------------------------------------
+def edit(ctx: Context, utterance: str, request: Request) -> Turn:
+    action: EditAction = request.action or "show"
+    if action != "show" and not ctx.world.frame.editable:
+        return ctx.turn(
             utterance,
             "edit",
-            f"The demo table now shows the paper's scene {scene}: "
-            f"{replies.features_text(list(self.world.individual.items())) or 'no features'}.",
-            scene=self.world.individual,
+            f"I can only change the demo table; these percepts come from {ctx.world.frame.source}.",
         )
+    if action == "show":
+        return _show(ctx, utterance, request)
+    if action == "put":
+        return _put(ctx, utterance, request)
+    if action == "remove":
+        return _remove(ctx, utterance, request)
+    if request.landmark:
+        return _move_to(ctx, utterance, request)
+    return _move(ctx, utterance, request)
 
-    def _chose(self, utterance: str, request: Request, choice: Choice) -> Turn | None:
-        """The original question answered about the object picked, or None: a new utterance."""
-        if request.intent == "no":
-            return self._turn(utterance, "clarify", "All right.")
-        fitting = choice.fitting(utterance, world=self.world, synonyms=self.synonyms)
-        if not fitting:
-            return None
-        if len(fitting) > 1:
-            self._choice = replace(choice, offered=fitting)
-            reply = f"That fits {replies.joined(list(fitting))} alike: which one?"
-            return self._turn(utterance, "clarify", reply)
-        self._chosen = (choice.phrase, fitting[0])
-        try:
-            return replace(self._answer(choice.utterance), user=utterance)
-        finally:
-            self._chosen = None
 
-    # -- describe and locate ----------------------------------------------------
-    def _on_describe(self, utterance: str, _: Request) -> Turn:
-        reply = table_talk.description(self.world)
-        return self._turn(utterance, "describe", reply, scene=self.world.individual)
+def _show(ctx: Context, utterance: str, request: Request) -> Turn:
+    scene = f"S{request.scene_number or 1}"
+    ctx.set_frame(demo_frame(scene))
+    features = replies.features_text(list(ctx.individual.items())) or "no features"
+    reply = f"The demo table now shows the paper's scene {scene}: {features}."
+    return ctx.turn(utterance, "edit", reply, scene=ctx.individual)
 
-    def _referred(
-        self, utterance: str, intent: str, phrase: str, found: Resolution | None = None
-    ) -> tuple[str, float] | Turn:
-        """The object a phrase refers to with its degree, or the turn that asks or says why not
-        (`found`: the phrase already resolved, when the caller needed that first)."""
-        if found is None:
-            found = resolve(self.world, phrase, synonyms=self.synonyms)
-        if self._chosen is not None and self._chosen[0] == phrase:
-            chosen = [c for c in found.candidates if c[0] == self._chosen[1]]
-            if chosen:
-                return chosen[0]
-        if not found.candidates:
-            return self._not_found(utterance, intent, phrase, found)
-        if found.ambiguous:
-            return self._which(utterance, phrase, found)
-        return found.candidates[0]
 
-    def _not_found(self, utterance: str, intent: str, phrase: str, found: Resolution) -> Turn:
-        if found.unknown_word is None:
-            return self._turn(utterance, intent, f"I see no {strip_article(phrase)} here.")
-        if not found.unknown_word:
-            reply = "Which object? Name it by its id or type, as in 'where is the cup?'."
-            return self._turn(utterance, intent, reply)
-        reply = f"I don't know what {found.unknown_word!r} is."
-        if found.suggestion is None:
-            reply = reply[:-1] + ": no object on the table has that id or type."
-        else:
-            said = re.sub(
-                rf"\b{re.escape(found.unknown_word)}\b",
-                found.suggestion.lower(),
-                utterance,
-                count=1,
-                flags=re.IGNORECASE,
-            )
-            self._pending = Pending("utterance", said, self.world.individual)
-            reply += f" Did you mean {found.suggestion!r}? (yes/no)"
-        return self._turn(utterance, intent, reply)
-
-    def _on_locate(self, utterance: str, request: Request) -> Turn:
-        phrase = request.name or ""
-        found = resolve(self.world, phrase, synonyms=self.synonyms)
-        if found.plural and len(found.candidates) > 1:  # all of them, not one to choose
-            if request.argument:  # "what is near the books?": near any of them
-                reply = table_talk.related(
-                    self.world, request.argument, found.candidates, said=phrase
-                )
-            else:  # "where are the cups?"
-                reply = table_talk.locations(self.world, found.candidates, phrase=phrase)
-            return self._turn(utterance, "locate", reply)
-        referred = self._referred(utterance, "locate", phrase, found)
-        if isinstance(referred, Turn):
-            return referred
-        object_id, degree = referred
-        if request.argument:
-            reply = table_talk.related(self.world, request.argument, [referred], said=object_id)
-        else:
-            reply = table_talk.location(self.world, object_id, degree=degree, phrase=phrase)
-        return self._turn(utterance, "locate", reply)
-
-    # -- the demo table as a simulator ---------------------------------------------------
-    def _editable(self) -> bool:
-        return self.world.frame.source.startswith(("demo", "the demo table"))
-
-    def _not_editable(self, utterance: str) -> Turn:
-        return self._turn(
-            utterance,
-            "edit",
-            "I can only change the demo table; these percepts come from "
-            f"{self.world.frame.source}.",
-        )
-
-    def _on_put(self, utterance: str, request: Request) -> Turn:
-        if not self._editable():
-            return self._not_editable(utterance)
-        word = request.name or ""
-        type_name = self.synonyms.get(word.casefold(), word.rstrip("s").capitalize())
-        relation = landmark = None
-        if request.argument and request.landmark:
-            relation = relation_named(request.argument)
-            referred = self._referred(utterance, "edit", request.landmark)
-            if isinstance(referred, Turn):
-                return referred
-            landmark = referred[0]
-        frame, new = with_object(self.world.frame, type_name, relation=relation, landmark=landmark)
-        self.set_frame(frame)
-        where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
-        return self._edited(utterance, f"I put a {type_name.lower()} ({new}){where}.")
-
-    def _edit_target(self, utterance: str, phrase: str) -> str | Turn:
-        """The demo-table object a move or removal is about, or the turn that says why not."""
-        if not self._editable():
-            return self._not_editable(utterance)
-        referred = self._referred(utterance, "edit", phrase)
-        return referred if isinstance(referred, Turn) else referred[0]
-
-    def _on_move(self, utterance: str, request: Request) -> Turn:
-        object_id = self._edit_target(utterance, request.name or "")
-        if isinstance(object_id, Turn):
-            return object_id
-        direction = {"backwards": "back"}.get(request.argument or "", request.argument or "left")
-        distance = int(request.landmark) / 100 if request.landmark else STEP_M
-        self.set_frame(with_moved(self.world.frame, object_id, direction, distance_m=distance))
-        return self._edited(
-            utterance, f"I moved {object_id} {direction} by {distance * 100:.0f} cm."
-        )
-
-    def _on_move_to(self, utterance: str, request: Request) -> Turn:
-        object_id = self._edit_target(utterance, request.name or "")
-        if isinstance(object_id, Turn):
-            return object_id
-        words = (request.argument or "near").casefold()
-        relation = relation_named(words)
-        referred = self._referred(utterance, "edit", request.landmark or "")
+def _put(ctx: Context, utterance: str, request: Request) -> Turn:
+    word = request.object or ""
+    type_name = ctx.synonyms.get(word.casefold(), word.rstrip("s").capitalize())
+    relation = landmark = None
+    if request.relation and request.landmark:
+        relation = request.relation
+        referred = referred_object(ctx, utterance, "edit", request.landmark)
         if isinstance(referred, Turn):
             return referred
         landmark = referred[0]
-        if landmark == object_id:
-            return self._turn(utterance, "edit", f"I cannot put {object_id} {words} itself.")
-        self.set_frame(
-            with_placed(self.world.frame, object_id, relation=relation, landmark=landmark)
-        )
-        return self._edited(
-            utterance, f"I moved {object_id} {relation.replace('_', ' ')} {landmark}."
-        )
+    frame, new = with_object(ctx.world.frame, type_name, relation=relation, landmark=landmark)
+    ctx.set_frame(frame)
+    where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
+    return _edited(ctx, utterance, f"I put a {type_name.lower()} ({new}){where}.")
 
-    def _on_remove(self, utterance: str, request: Request) -> Turn:
-        object_id = self._edit_target(utterance, request.name or "")
-        if isinstance(object_id, Turn):
-            return object_id
-        self.set_frame(without(self.world.frame, object_id))
-        return self._edited(utterance, f"I took {object_id} away.")
 
-    def _edited(self, utterance: str, done: str) -> Turn:
-        features = replies.features_text(list(self.world.individual.items())) or "no features"
-        return self._turn(
-            utterance,
-            "edit",
-            f"{done} The table now gives {features}.",
-            scene=self.world.individual,
-        )
+def _target(ctx: Context, utterance: str, phrase: str) -> str | Turn:
+    """The demo-table object a move or removal is about, or the turn that says why not."""
+    referred = referred_object(ctx, utterance, "edit", phrase)
+    return referred if isinstance(referred, Turn) else referred[0]
 
-    def _which(self, utterance: str, phrase: str, found: Resolution) -> Turn:
-        offered = found.candidates[:3]
-        self._choice = Choice(utterance, phrase, tuple(i for i, _ in offered))
-        options = replies.alternatives([f"{i} ({replies.degree_text(d)})" for i, d in offered])
-        return self._turn(utterance, "clarify", f"Which one do you mean: {options}?")
+
+def _move(ctx: Context, utterance: str, request: Request) -> Turn:
+    object_id = _target(ctx, utterance, request.object or "")
+    if isinstance(object_id, Turn):
+        return object_id
+    direction = request.direction or "left"
+    distance_m = request.distance_cm / 100 if request.distance_cm else STEP_M
+    ctx.set_frame(with_moved(ctx.world.frame, object_id, direction, distance_m=distance_m))
+    return _edited(ctx, utterance, f"I moved {object_id} {direction} by {distance_m * 100:.0f} cm.")
+
+
+def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
+    object_id = _target(ctx, utterance, request.object or "")
+    if isinstance(object_id, Turn):
+        return object_id
+    relation = request.relation or "near"
+    referred = referred_object(ctx, utterance, "edit", request.landmark or "")
+    if isinstance(referred, Turn):
+        return referred
+    landmark = referred[0]
+    place = relation.replace("_", " ")
+    if landmark == object_id:
+        onto = {"above": "onto", "below": "under"}.get(relation, place)
+        return ctx.turn(utterance, "edit", f"I cannot put {object_id} {onto} itself.")
+    ctx.set_frame(with_placed(ctx.world.frame, object_id, relation=relation, landmark=landmark))
+    return _edited(ctx, utterance, f"I moved {object_id} {place} {landmark}.")
+
+
+def _remove(ctx: Context, utterance: str, request: Request) -> Turn:
+    object_id = _target(ctx, utterance, request.object or "")
+    if isinstance(object_id, Turn):
+        return object_id
+    ctx.set_frame(without(ctx.world.frame, object_id))
+    return _edited(ctx, utterance, f"I took {object_id} away.")
+
+
+def _edited(ctx: Context, utterance: str, done: str) -> Turn:
+    features = replies.features_text(list(ctx.individual.items())) or "no features"
+    reply = f"{done} The table now gives {features}."
+    return ctx.turn(utterance, "edit", reply, scene=ctx.individual)

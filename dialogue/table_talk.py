@@ -11,7 +11,6 @@ from collections.abc import Sequence
 
 from scenechat.dialogue import replies
 from scenechat.grounding import GroundedScene, PerceivedObject, Related, placement, related_to
-from scenechat.grounding.referring import relation_named
 
 DESCRIBE_OBJECTS = 12
 """Objects named in a description before "and N more"."""
@@ -74,14 +73,13 @@ def locations(world: GroundedScene, found: Sequence[tuple[str, float]], *, phras
 
 def related(
     world: GroundedScene,
-    relation_words: str,
+    relation: str,
     landmarks: Sequence[tuple[str, float]],
     *,
     said: str,
 ) -> str:
     """`Left of C: B at 0.50 (a book, 0.70).`, or for several landmarks (a plural) each object
     with the one it is related to: `Near the books (B and D): C at 0.80 (a cup, 1.00; near D).`"""
-    relation = relation_named(relation_words)
     phrase = _words(relation)
     many = len(landmarks) > 1
     place = f"{said} ({replies.joined(replies.cut([i for i, _ in landmarks], DESCRIBE_OBJECTS))})"

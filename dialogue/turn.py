@@ -6,8 +6,9 @@ to draw it, so that they never have to reach into the manager.
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, overload
 
 from scenechat.grounding import GroundedScene
@@ -63,7 +64,10 @@ class Turn:
     scenes: tuple[str, ...] | None = None
     hierarchy: Sequence[Subsumption] | None = None
     error: str | None = None
-    extra: Mapping[str, Any] = field(default_factory=dict)
+    understood: Mapping[str, Any] | None = None
+    """How the utterance was read: intent, confidence and slots (INTERFACES' `understood`)."""
+    internal: bool = False
+    """An `error` turn caused by a bug of ours, not by what was said or given."""
 
     def to_json(self) -> dict[str, Any]:
         """The JSON object of this turn: required keys always, optional ones when they apply."""
@@ -87,9 +91,16 @@ class Turn:
             ]
         if self.error is not None:
             data["error"] = self.error
-        data.update(self.extra)
+        if self.internal:
+            data["internal"] = True
+        if self.understood is not None:
+            data["understood"] = dict(self.understood)
         data["ms"] = self.ms
         return data
+
+    def json_line(self) -> str:
+        """The turn as one line of JSON Lines, as `--json` prints it."""
+        return json.dumps(self.to_json(), ensure_ascii=False)
 
 
 @dataclass(frozen=True)

@@ -8,28 +8,16 @@ the person typed. Anything else is `unknown`, and the reply says what the robot 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import replace
+
+from scenechat.dialogue.request import INTENTS, Request
+from scenechat.grounding.referring import relation_named
 
 MAX_UTTERANCE_CHARS = 2_000
-MAX_NAME_CHARS = 80
 
 _ARTICLE = r"(?:(?:a|an|the|my|our)\s+)?"
 _NAME = r"(?P<name>.+)"
-
-
-@dataclass(frozen=True, slots=True)
-class Request:
-    """What an utterance asks for: an intent and, for some, a scene name or an argument.
-
-    `corrected` is the utterance as the robot read it after fixing typos in its key words
-    ("whta is this" -> "what is this"), so the reply can say how it was taken.
-    """
-
-    intent: str
-    name: str | None = None
-    argument: str | None = None
-    corrected: str | None = None
-    landmark: str | None = None
 
 
 _PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
@@ -162,11 +150,14 @@ def understand(text: str) -> Request:
     if fixed.intent == "unknown":
         return request
     original = normalise(text)
-    return Request(
-        fixed.intent,
-        _as_said(fixed.name, corrected, original),
-        _as_said(fixed.argument, corrected, original) if fixed.intent != "edit" else fixed.argument,
+    return replace(
+        fixed,
         corrected=corrected,
+        name=_as_said(fixed.name, corrected, original),
+        other=_as_said(fixed.other, corrected, original),
+        new_name=_as_said(fixed.new_name, corrected, original),
+        object=_as_said(fixed.object, corrected, original),
+        landmark=_as_said(fixed.landmark, corrected, original),
     )
 
 
@@ -203,26 +194,68 @@ def _as_said(part: str | None, corrected: str, original: str) -> str | None:
 def _matched(utterance: str) -> Request:
     for intent, pattern in _PATTERNS:
         match = pattern.fullmatch(utterance)
-        if match is None:
-            continue
-        groups = match.groupdict()
-        name = clean_name(groups["name"]) if groups.get("name") else None
-        argument = groups.get("argument")
-        if argument is not None and intent in (
-            "rename",
-            "similarity",
-            "locate",
-            "put",
-            "move",
-            "move_to",
-        ):
-            argument = clean_name(argument)
-        elif argument is not None:
-            digits = argument.lower().replace("s", "").strip()
-            argument = "S" + _NUMBER_WORDS.get(digits, digits)
-        landmark = groups.get("landmark")
-        return Request(intent, name=name, argument=argument, landmark=landmark)
+        if match is not None:
+            return _request(intent, match.groupdict())
     return Request("unknown")
+
+
+def _request(pattern: str, groups: dict[str, str | None]) -> Request:
+    """The request a pattern's groups make (the patterns' group names predate the slots)."""
+    name = clean_name(groups["name"] or "") if groups.get("name") else None
+    argument = clean_name(groups["argument"] or "") if groups.get("argument") else None
+    landmark = groups.get("landmark")
+    if pattern in _EDITS:
+        return _EDITS[pattern](name and strip_article(name), argument, landmark)
+    if pattern == "locate" and argument:
+        return Request(
+            "locate", relation=relation_named(argument), landmark=strip_article(name or "")
+        )
+    if pattern == "locate":
+        return Request("locate", object=strip_article(name or ""))
+    if pattern == "rename":
+        return Request("rename", name=name, new_name=argument)
+    if pattern == "similarity":
+        return Request("similarity", name=name, other=argument)
+    intent = next(i for i in INTENTS if i == pattern.replace("missing", "explain"))
+    return Request(intent, name=name, missing=pattern == "missing")
+
+
+def _show(_: str | None, argument: str | None, __: str | None) -> Request:
+    digits = (argument or "").lower().replace("s", "").strip()
+    return Request("edit", action="show", scene_number=int(_NUMBER_WORDS.get(digits, digits)))
+
+
+def _put(thing: str | None, argument: str | None, landmark: str | None) -> Request:
+    relation = relation_named(argument) if argument and landmark else None
+    place = strip_article(clean_name(landmark)) if landmark else None
+    return Request("edit", action="put", object=thing, relation=relation, landmark=place)
+
+
+def _move_to(thing: str | None, argument: str | None, landmark: str | None) -> Request:
+    relation = relation_named(argument or "")
+    place = strip_article(clean_name(landmark or ""))
+    return Request("edit", action="move", object=thing, relation=relation, landmark=place)
+
+
+def _move(thing: str | None, argument: str | None, landmark: str | None) -> Request:
+    direction = {"backwards": "back"}.get(argument or "", argument or "left")
+    distance_cm = float(landmark) if landmark else None
+    return Request(
+        "edit", action="move", object=thing, direction=direction, distance_cm=distance_cm
+    )
+
+
+def _remove(thing: str | None, _: str | None, __: str | None) -> Request:
+    return Request("edit", action="remove", object=thing)
+
+
+_EDITS: dict[str, Callable[[str | None, str | None, str | None], Request]] = {
+    "edit": _show,
+    "put": _put,
+    "move_to": _move_to,
+    "move": _move,
+    "remove": _remove,
+}
 
 
 def strip_article(text: str) -> str:

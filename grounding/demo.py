@@ -6,6 +6,7 @@ that agree with them, so the recording can draw them.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from importlib import resources
 
 from scenechat.grounding.errors import FrameError
@@ -25,4 +26,4 @@ def demo_frame(name: str = DEFAULT_DEMO_SCENE) -> Frame:
         .joinpath(f"{key}.json")
         .read_text("utf-8")
     )
-    return parse_frame_text(text, source=f"demo {key}")
+    return replace(parse_frame_text(text, source=f"demo {key}"), editable=True)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from scenechat.grounding.frame import DEFAULT_SIZE_M, Frame, PerceivedObject, Vector3
+from scenechat.grounding.frame import DEFAULT_SIZE_M, Frame, PerceivedObject, Vector3, laid_out
 
 STEP_M = 0.15
 """How far "move the book left" moves it, and how far from its landmark a new object goes."""
@@ -43,16 +43,6 @@ def _edited(frame: Frame, objects: tuple[PerceivedObject, ...]) -> Frame:
     return replace(frame, objects=objects, relations=None, source="the demo table (edited)")
 
 
-def _placed(frame: Frame) -> tuple[PerceivedObject, ...]:
-    """The objects with positions: a relations-only frame is laid out in a row first."""
-    return tuple(
-        o
-        if o.position_in_table_m is not None
-        else replace(o, position_in_table_m=(0.25 * i, 0.4, 0.05))
-        for i, o in enumerate(frame.objects)
-    )
-
-
 def new_id(frame: Frame, type_name: str) -> str:
     taken = {o.id for o in frame.objects}
     base = type_name[:1].upper()
@@ -68,7 +58,7 @@ def with_object(
     frame: Frame, type_name: str, *, relation: str | None, landmark: str | None
 ) -> tuple[Frame, str]:
     """The table with one more object of `type_name`, `relation` of `landmark` (or in front)."""
-    objects = _placed(frame)
+    objects = laid_out(frame)
     size = SIZES_M.get(type_name, DEFAULT_SIZE_M)
     if landmark is not None and relation is not None:
         base = next(o for o in objects if o.id == landmark)
@@ -84,7 +74,7 @@ def with_object(
 
 def with_placed(frame: Frame, object_id: str, *, relation: str, landmark: str) -> Frame:
     """The table with `object_id` moved to stand `relation` of `landmark` (on it, for above)."""
-    objects = _placed(frame)
+    objects = laid_out(frame)
     base = next(o for o in objects if o.id == landmark)
     return _edited(
         frame,
@@ -113,7 +103,7 @@ def with_moved(
 ) -> Frame:
     dx, dy, dz = MOVES[direction]
     objects = []
-    for item in _placed(frame):
+    for item in laid_out(frame):
         if item.id == object_id and item.position_in_table_m is not None:
             x, y, z = item.position_in_table_m
             moved = (x + dx * distance_m, y + dy * distance_m, z + dz * distance_m)
@@ -124,4 +114,4 @@ def with_moved(
 
 
 def without(frame: Frame, object_id: str) -> Frame:
-    return _edited(frame, tuple(o for o in _placed(frame) if o.id != object_id))
+    return _edited(frame, tuple(o for o in laid_out(frame) if o.id != object_id))

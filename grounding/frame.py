@@ -11,7 +11,7 @@ import json
 import math
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from scenechat.grounding.errors import FrameError
@@ -73,9 +73,27 @@ class Frame:
     observer_yaw_rad: float = 0.0
     """Whose left and right: 0 is the robot's view; pi is someone facing it across the table.
     From `observer.yaw_deg`, or from `observer.position` (facing the objects' centre)."""
+    editable: bool = False
+    """Whether the dialogue may change these percepts (the demo table): a property of where
+    they came from, never of what the source is called."""
 
     def object_ids(self) -> tuple[str, ...]:
         return tuple(o.id for o in self.objects)
+
+
+ROW_SPACING_M = 0.25
+
+
+def laid_out(frame: Frame) -> tuple[PerceivedObject, ...]:
+    """The objects with positions: those a relations-only frame gives none are laid out in a
+    row along +x, 25 cm apart, 40 cm in front of the robot (for drawing and editing only; the
+    given relations stay what the frame says)."""
+    return tuple(
+        o
+        if o.position_in_table_m is not None
+        else replace(o, position_in_table_m=(ROW_SPACING_M * i, 0.4, 0.05))
+        for i, o in enumerate(frame.objects)
+    )
 
 
 def load_frame(path: Path) -> Frame:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -76,7 +76,6 @@ class Resolution:
     candidates: tuple[tuple[str, float], ...] = ()
     unknown_word: str | None = None
     suggestion: str | None = None
-    types: tuple[str, ...] = field(default=())
     plural: bool = False
     """Said as a plural ("the books"): all the candidates are meant, not one of them."""
 
@@ -148,7 +147,7 @@ def resolve(
         for object_id, type_degree in heads.candidates
         if object_id in related
     ]
-    return Resolution(tuple(sorted(scored, key=lambda c: -c[1])), types=heads.types)
+    return Resolution(tuple(sorted(scored, key=lambda c: -c[1])))
 
 
 def related_to(
@@ -195,7 +194,7 @@ def _simple(world: GroundedScene, phrase: str, synonyms: Mapping[str, str]) -> R
     plural = word.casefold().endswith("s") and (
         _type_of(word[:-1], world.type_names, synonyms) == type_name
     )
-    return Resolution(tuple(sorted(found, key=lambda c: -c[1])), types=(type_name,), plural=plural)
+    return Resolution(tuple(sorted(found, key=lambda c: -c[1])), plural=plural)
 
 
 def _type_of(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]) -> str | None:

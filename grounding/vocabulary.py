@@ -29,7 +29,3 @@ CONVERSES: dict[str, str] = {
 
 GEOMETRIC_RELATIONS: tuple[str, ...] = tuple(RELATION_LABELS)
 """What a frame without explicit relations is grounded with (see spatial.py)."""
-
-
-def relation_label(word: str) -> str:
-    return RELATION_LABELS[word]

@@ -178,14 +178,6 @@ class SceneMemory:
             self._snapshot = Hierarchy(*self._pairs.view(), labels)
         return self._snapshot
 
-    def last_act(self) -> tuple[str, str] | None:
-        """(kind, scene name) of the act `undo` would revert, or None."""
-        row = self._db.execute(
-            "SELECT a.kind, s.name FROM acts a JOIN scenes s ON s.id = a.scene_id "
-            "ORDER BY a.id DESC LIMIT 1"
-        ).fetchone()
-        return (row[0], row[1]) if row else None
-
     # -- changing ------------------------------------------------------------------------
     def learn(self, name: str, example: SceneIndividual) -> SceneClass:
         """Learn a new scene `name` from `example`; returns once the transaction committed."""

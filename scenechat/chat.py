@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import TextIO
 
-from scenechat.dialogue.manager import DialogueManager
-from scenechat.dialogue.turn import Turn
+from scenechat.dialogue import DialogueManager, Turn
+from scenechat.dialogue.replies import GOODBYE
 
 PROMPT = "you> "
 
@@ -57,7 +56,7 @@ def chat(
         line = terminal.read() if terminal else _read(source, out, show_prompt=not as_json)
         if line is None:
             if not as_json:
-                print("Goodbye. I keep what I learned.", file=out, flush=True)
+                print(GOODBYE, file=out, flush=True)
             break
         if not line.strip():
             continue
@@ -78,7 +77,7 @@ def _read(source: TextIO, out: TextIO, *, show_prompt: bool) -> str | None:
 
 def _show(turn: Turn, out: TextIO, *, as_json: bool) -> None:
     if as_json:
-        print(json.dumps(turn.to_json(), ensure_ascii=False), file=out, flush=True)
+        print(turn.json_line(), file=out, flush=True)
     else:
         print(f"robot: {turn.reply}", file=out, flush=True)
 

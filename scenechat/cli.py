@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import importlib.metadata
-import json
 import os
 import sys
 from collections.abc import Sequence
@@ -122,7 +121,7 @@ def _terminal() -> TextIO:
 
 def _print_turn(turn: Turn, *, as_json: bool) -> None:
     if as_json:
-        print(json.dumps(turn.to_json(), ensure_ascii=False), flush=True)
+        print(turn.json_line(), flush=True)
     else:
         print(f"you> {turn.user}\nrobot: {turn.reply}", flush=True)
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 from scenechat.dialogue import DialogueManager, TurnEvent, understand
+from scenechat.dialogue import manager as manager_module
 from scenechat.grounding import demo_frame, parse_frame
 from scenechat.memory import IN_MEMORY, SceneMemory
 from scenechat.reasoner import Shoulder
@@ -207,7 +208,7 @@ def test_an_internal_error_becomes_an_error_turn_and_the_chat_goes_on(
     def broken(*_: object) -> None:
         raise ZeroDivisionError("division by zero")
 
-    monkeypatch.setattr(manager, "_on_list", broken)
+    monkeypatch.setitem(manager_module.HANDLERS, "list", broken)
     turn = manager.handle("what do you know?")
     assert turn.intent == "error"
     assert "an internal error stopped me (ZeroDivisionError: division by zero)" in turn.reply

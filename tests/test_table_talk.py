@@ -24,7 +24,7 @@ def test_a_landmark_that_lowers_the_fit_is_said() -> None:
 
 def test_a_plural_landmark_names_each_object_with_its_own() -> None:
     world = ground(demo_frame("S2"))  # right of the books: C by B .5, D by B min(.7, .3)
-    assert table_talk.related(world, "right of", [("D", 1.0), ("B", 0.7)], said="the books") == (
+    assert table_talk.related(world, "right_of", [("D", 1.0), ("B", 0.7)], said="the books") == (
         "Right of the books (D and B): C at 0.50 (a cup, 0.60; right of B) and D at 0.30"
         " (a book, 1.00; right of B)."
     )

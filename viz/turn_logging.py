@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from scenechat.dialogue.turn import TurnEvent
 from scenechat.grounding import GroundedScene
+from scenechat.grounding.frame import laid_out
 from scenechat.reasoner import SceneClass, reduced
 from scenechat.viz import paths
 
@@ -146,11 +147,7 @@ def _colour(state: RecordingState, type_name: str) -> tuple[int, int, int]:
 def _display_positions(world: GroundedScene) -> Any:
     """Frame positions, or a row along +x for a frame that gives relations only."""
     return np.array(
-        [
-            item.position_in_table_m if item.position_in_table_m is not None else (0.25 * i, 0, 0)
-            for i, item in enumerate(world.frame.objects)
-        ],
-        dtype=float,
+        [item.position_in_table_m for item in laid_out(world.frame)], dtype=float
     ).reshape(-1, 3)
 
 

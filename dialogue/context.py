@@ -1,0 +1,109 @@
+"""What an intent handler may use: the world, the memory, a way to ask, and the turn's shape.
+
+Handlers are plain functions over a `Context`; they never see the manager. The context holds
+the conversation's state (the question waiting for an answer, the scene "why?" is about) and
+the current scene's degrees, computed once per world and class table.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+
+import numpy as np
+import numpy.typing as npt
+from scenechat.dialogue.questions import Question
+from scenechat.dialogue.turn import Match, Subsumption, Turn
+from scenechat.grounding import Frame, GroundedScene, ground
+from scenechat.memory import SceneMemory
+from scenechat.reasoner import ClassTable, SceneIndividual, ranked, recognition_degrees
+
+FloatArray = npt.NDArray[np.float64]
+
+
+class Context:
+    """One conversation's state, shared by the handlers of its turns."""
+
+    def __init__(
+        self,
+        memory: SceneMemory,
+        *,
+        world: GroundedScene,
+        synonyms: Mapping[str, str],
+        answer: Callable[[str], Turn],
+    ) -> None:
+        """`answer` plays an utterance through the manager again (a confirmed reading)."""
+        self.memory = memory
+        self.world = world
+        self.synonyms = dict(synonyms)
+        self.answer = answer
+        self.number = 0
+        self.question: Question | None = None
+        """What the robot asked and waits to have answered (at most one thing)."""
+        self.topic: str | None = None
+        """The learned scene the last answer was about: what "why?" explains."""
+        self.chosen: tuple[str, str] | None = None
+        """(phrase, object id) while a "which one?" answer replays the original utterance."""
+        self._recognised: tuple[ClassTable, GroundedScene, FloatArray] | None = None
+
+    def set_frame(self, frame: Frame) -> None:
+        """New percepts (already validated)."""
+        self.world = ground(frame)
+
+    def ask(self, question: Question) -> None:
+        self.question = question
+
+    @property
+    def individual(self) -> SceneIndividual:
+        return self.world.individual
+
+    def degrees(self) -> dict[str, float]:
+        """The current scene's degree in every learned class, 0 included."""
+        table, degrees = self._recognition()
+        return {table.name(int(r)): float(degrees[r]) for r in table.live_rows()}
+
+    def matches(self) -> list[Match]:
+        """The learned scenes with degree > 0, best first."""
+        table, degrees = self._recognition()
+        return [Match(name, degree) for name, degree in ranked(table, degrees)]
+
+    def _recognition(self) -> tuple[ClassTable, FloatArray]:
+        """The degrees in every row of the class table, computed once per (table, world).
+
+        Both are immutable values replaced on every change, so the same pair (by identity)
+        always has the same degrees: a turn that recognises, explains and then notifies its
+        observers recognises only once.
+        """
+        table, world = self.memory.table, self.world
+        cached = self._recognised
+        if cached is None or cached[0] is not table or cached[1] is not world:
+            cached = (table, world, recognition_degrees(table, world.individual))
+            self._recognised = cached
+        return table, cached[2]
+
+    def turn(
+        self,
+        user: str,
+        intent: str,
+        reply: str,
+        *,
+        scene: SceneIndividual | None = None,
+        matches: tuple[Match, ...] | None = None,
+        learned: str | None = None,
+        scenes: tuple[str, ...] | None = None,
+        hierarchy: Sequence[Subsumption] | None = None,
+        error: str | None = None,
+    ) -> Turn:
+        """This turn's answer, in the shape the JSON output prints."""
+        return Turn(
+            number=self.number,
+            user=user,
+            intent=intent,
+            reply=reply,
+            ms=0.0,
+            scene=scene,
+            matches=matches,
+            learned=learned,
+            scenes=scenes,
+            hierarchy=hierarchy,
+            error=error,
+        )
