@@ -20,13 +20,12 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-from scenechat.dialogue import DialogueManager
-from scenechat.grounding import demo_frame
-from scenechat.memory import IN_MEMORY, SceneMemory
-
 from bench import workload
 from bench.m1 import geometry_frame
 from bench.timing import percentile, print_table
+from scenechat.dialogue import DialogueManager
+from scenechat.grounding import demo_frame
+from scenechat.memory import IN_MEMORY, SceneMemory
 
 ROUNDS = 20
 UTTERANCES = (

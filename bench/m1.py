@@ -10,13 +10,13 @@ from functools import partial
 from typing import Any
 
 import numpy as np
+
+from bench.timing import median_ms, print_table
 from scenechat.grounding import ground, parse_frame
 from scenechat.grounding.scene import boxes, type_table
 from scenechat.grounding.spatial import spatial_relations
 from scenechat.grounding.vocabulary import GEOMETRIC_RELATIONS
 from scenechat.reasoner import sigma_counts
-
-from bench.timing import median_ms, print_table
 
 TYPES = 10
 

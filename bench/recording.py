@@ -16,13 +16,12 @@ import time
 from pathlib import Path
 from typing import Any
 
+from bench.m1 import geometry_frame
+from bench.timing import print_table
 from scenechat.dialogue import DialogueManager, TurnEvent
 from scenechat.memory import IN_MEMORY, SceneMemory
 from scenechat.viz import turn_logging
 from scenechat.viz.recorder import open_recorder
-
-from bench.m1 import geometry_frame
-from bench.timing import print_table
 
 TURNS = 40
 

@@ -24,12 +24,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scenechat.memory import IN_MEMORY, SceneMemory
-from scenechat.memory.fuzzydl_export import example_name, scene_identifiers, write_knowledge_base
-from scenechat.reasoner import SceneIndividual, recognition_degrees
 
 from bench import workload
 from bench.timing import median_ms, print_table
+from scenechat.memory import IN_MEMORY, SceneMemory
+from scenechat.memory.fuzzydl_export import example_name, scene_identifiers, write_knowledge_base
+from scenechat.reasoner import SceneIndividual, recognition_degrees
 
 CONFIG = (
     "[DEFAULT]\ndebugPrint = False\nepsilon = 0.001\nmaxIndividuals = -1\n"

@@ -16,6 +16,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from bench import workload
+from bench.timing import median_ms, percentile, print_table, samples_ms
 from scenechat.memory import SceneMemory
 from scenechat.reasoner import (
     ClassTable,
@@ -25,9 +28,6 @@ from scenechat.reasoner import (
     ranked,
     recognition_degrees,
 )
-
-from bench import workload
-from bench.timing import median_ms, percentile, print_table, samples_ms
 
 TARGETS_MS = {
     ("typical", "recognise"): 2.0,

@@ -15,11 +15,10 @@ import time
 from pathlib import Path
 from typing import Any
 
+from bench.timing import print_table
 from scenechat.dialogue import DialogueManager, TurnEvent
 from scenechat.memory import SceneMemory
 from scenechat.viz.recorder import open_recorder
-
-from bench.timing import print_table
 
 ROUND = (
     "show scene {k}",

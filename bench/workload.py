@@ -8,6 +8,7 @@ Counts are uniform in [0.1, 5): what sigma counts of tabletop scenes look like.
 from __future__ import annotations
 
 import numpy as np
+
 from scenechat.reasoner import SceneIndividual, feature_name
 
 TYPES = tuple(f"Type{i}" for i in range(10))

@@ -4,6 +4,7 @@ other, and why (feature by feature, or what the scene lacks)."""
 from __future__ import annotations
 
 import numpy as np
+
 from scenechat.dialogue import replies
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.explanations import explanation, what_is_missing

@@ -11,6 +11,7 @@ from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
+
 from scenechat.dialogue.questions import Question
 from scenechat.dialogue.turn import Match, Subsumption, Turn
 from scenechat.grounding import Frame, GroundedScene, ground

@@ -39,9 +39,13 @@ class Failure:
     expected: str
     utterance: str | None
     reply: str | None
+    internal: bool = False
+    """The step hit a bug of ours: a failure with or without an expectation after it."""
 
     def message(self) -> str:
         where = f"{self.script}:{self.line_number}"
+        if self.internal:
+            return f"{where}: {self.utterance!r} hit an internal error: {self.reply!r}"
         if self.utterance is None:
             return f"{where}: expected {self.expected!r}, but no utterance came before it"
         return (
@@ -113,6 +117,8 @@ def play(
             continue
         if step.kind == "utterance":
             last = manager.handle(step.text)
+            if last.internal:
+                result.failures.append(_internal(result.script, step, last))
         else:
             last = _directive(manager, path, step)
             if last is None:
@@ -133,6 +139,17 @@ def _check(script: str, step: Step, last: Turn | None) -> Failure | None:
         expected=step.text,
         utterance=last.user if last else None,
         reply=last.reply if last else None,
+    )
+
+
+def _internal(script: str, step: Step, turn: Turn) -> Failure:
+    return Failure(
+        script=script,
+        line_number=step.line_number,
+        expected="no internal error",
+        utterance=turn.user,
+        reply=turn.reply,
+        internal=True,
     )
 
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+
 from scenechat.grounding.scene import GroundedScene, RelationDegree
 from scenechat.grounding.vocabulary import CONVERSES, RELATION_LABELS
 

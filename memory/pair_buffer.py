@@ -12,6 +12,7 @@ from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
+
 from scenechat.memory.pair_blocks import read_pairs
 
 IntArray = npt.NDArray[np.int64]

@@ -14,20 +14,21 @@ forgetting only marks a scene, so undo can bring it back, and its pairs leave th
 
 from __future__ import annotations
 
-import datetime as dt
-import json
 import sqlite3
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
+from scenechat.memory import records
 from scenechat.memory.errors import (
     MemoryFileError,
     MemoryInUseError,
     SceneNameError,
     UnknownSceneError,
 )
+from scenechat.memory.knowledge_view import KnowledgeView
 from scenechat.memory.memory_file import (
     MemorySettings,
     connect,
@@ -70,14 +71,7 @@ class SceneMemory:
         self.location = location
         self.stored_settings = read_settings(connection)
         self.settings = self.stored_settings
-        self._ids: dict[str, int] = {}  # live name -> scene id, in id order
-        self._rows: dict[str, int] = {}  # live name -> table row
-        self._spelling: dict[str, str] = {}  # casefolded name -> stored name
-        self._table = ClassTable.empty()
-        self._pairs: PairBuffer | None = None  # read from the file on first use
-        self._snapshot: Hierarchy | None = None
-        self.version = 0
-        """Counts the changes made through this object, so observers can tell what changed."""
+        self._view = KnowledgeView(lambda: PairBuffer.load(connection))
         self.upgrade_backup: Path | None = None
         """Where the file was copied before this open upgraded it to the current schema."""
         self._load()
@@ -135,25 +129,25 @@ class SceneMemory:
 
     # -- reading -------------------------------------------------------------------------
     def __len__(self) -> int:
-        return len(self._ids)
+        return len(self._view.ids)
 
     def names(self) -> tuple[str, ...]:
         """Learned scene names, in the order they were first taught."""
-        return tuple(sorted(self._ids, key=self._ids.__getitem__))
+        return tuple(sorted(self._view.ids, key=self._view.ids.__getitem__))
 
     def resolve(self, name: str) -> str:
         """The stored spelling of `name` (names match regardless of case)."""
         try:
-            return self._spelling[name.casefold()]
+            return self._view.spelling[name.casefold()]
         except KeyError:
             raise UnknownSceneError(f"I don't know a scene called {name!r}") from None
 
     def scene_class(self, name: str) -> SceneClass:
-        return self._table.scene_class(self._rows[self.resolve(name)])
+        return self._view.table.scene_class(self._view.rows[self.resolve(name)])
 
     def examples(self, name: str) -> list[SceneIndividual]:
         """Every example taught for `name`, oldest first (read from the file on demand)."""
-        scene_id = self._ids[self.resolve(name)]
+        scene_id = self._view.ids[self.resolve(name)]
         rows = self._db.execute(
             "SELECT e.id, f.feature, f.count FROM examples e JOIN example_features f "
             "ON f.example_id = e.id WHERE e.scene_id = ? ORDER BY e.id",
@@ -166,17 +160,17 @@ class SceneMemory:
 
     @property
     def table(self) -> ClassTable:
-        return self._table
+        return self._view.table
 
     @property
     def hierarchy(self) -> Hierarchy:
         """A snapshot of the hierarchy; the stored pairs are read on the first call."""
-        if self._snapshot is None:
-            if self._pairs is None:
-                self._pairs = PairBuffer.load(self._db)
-            labels = {scene_id: name for name, scene_id in self._ids.items()}
-            self._snapshot = Hierarchy(*self._pairs.view(), labels)
-        return self._snapshot
+        return self._view.hierarchy
+
+    @property
+    def version(self) -> int:
+        """Counts the changes seen through this object, so observers can tell what changed."""
+        return self._view.version
 
     # -- changing ------------------------------------------------------------------------
     def learn(self, name: str, example: SceneIndividual) -> SceneClass:
@@ -191,8 +185,8 @@ class SceneMemory:
         """
         todo = list(scenes)
         with self._transaction():
-            table, new_pairs, learned = self._table, {}, []
-            spelling = dict(self._spelling)
+            table, new_pairs, learned = self._view.table, {}, []
+            spelling = dict(self._view.spelling)
             for name, example in todo:
                 checked_name(name)
                 if name.casefold() in spelling:
@@ -203,21 +197,15 @@ class SceneMemory:
                 pairs = pairs_with(table, row)  # against every scene live, the batch's so far too
                 new_pairs.update(pairs)
                 learned.append((name, example, scene_class, row, pairs))
-            ids = dict(self._ids)
+            ids = dict(self._view.ids)
             for name, example, scene_class, _, pairs in learned:
-                ids[name] = self._insert_scene(name)
-                self._write_class(ids[name], scene_class)
-                self._insert_example(ids[name], example)
+                ids[name] = records.insert_scene(self._db, name, fuzziness=self.settings.fuzziness)
+                records.write_class(self._db, ids[name], scene_class)
+                records.insert_example(self._db, ids[name], example)
                 self._write_block(ids[name], pairs, ids)
-                self._log("learn", ids[name], {})
-        for name, _, _, row, _ in learned:
-            self._ids[name], self._rows[name], self._spelling[name.casefold()] = (
-                ids[name],
-                row,
-                name,
-            )
-        self._table = table
-        self._add_pairs(new_pairs)
+                records.log_act(self._db, "learn", ids[name], {})
+        self._view.admit_all([(name, ids[name], row) for name, _, _, row, _ in learned], table)
+        self._view.add_pairs(new_pairs)
         return [scene_class for _, _, scene_class, _, _ in learned]
 
     def widened(self, name: str, example: SceneIndividual) -> SceneClass:
@@ -230,25 +218,32 @@ class SceneMemory:
             stored = self.resolve(name)
             scene_class = self.widened(stored, example)
             previous = self.scene_class(stored)
-            scene_id = self._ids[stored]
-            table, row = self._table.without_row(self._rows[stored]).with_class(stored, scene_class)
+            scene_id = self._view.ids[stored]
+            table, row = self._view.table.without_row(self._view.rows[stored]).with_class(
+                stored, scene_class
+            )
             pairs = pairs_with(table, row)
-            self._write_class(scene_id, scene_class, replace=True)
-            example_id = self._insert_example(scene_id, example)
-            self._write_block(scene_id, pairs, self._ids)
-            self._log("widen", scene_id, {"previous": _triples(previous), "example": example_id})
-        self._replace(stored, table, row, pairs)
+            records.write_class(self._db, scene_id, scene_class, replace=True)
+            example_id = records.insert_example(self._db, scene_id, example)
+            self._write_block(scene_id, pairs, self._view.ids)
+            records.log_act(
+                self._db,
+                "widen",
+                scene_id,
+                {"previous": records.triples(previous), "example": example_id},
+            )
+        self._view.replace(stored, table, row, pairs)
         return scene_class
 
     def forget(self, name: str) -> str:
         """Forget the scene `name` (any case); returns the stored spelling once committed."""
         with self._transaction():
             stored = self.resolve(name)
-            scene_id = self._ids[stored]
+            scene_id = self._view.ids[stored]
             self._db.execute("UPDATE scenes SET forgotten = 1 WHERE id = ?", (scene_id,))
             drop_blocks(self._db, scene_id)
-            self._log("forget", scene_id, {})
-        self._evict(stored)
+            records.log_act(self._db, "forget", scene_id, {})
+        self._view.evict(stored)
         return stored
 
     def rename(self, name: str, new_name: str) -> tuple[str, str]:
@@ -256,71 +251,70 @@ class SceneMemory:
         with self._transaction():
             old = self.resolve(name)
             checked_name(new_name)
-            taken = self._spelling.get(new_name.casefold())
+            taken = self._view.spelling.get(new_name.casefold())
             if taken is not None and taken != old:
                 raise SceneNameError(f"a scene called {taken!r} exists already")
-            scene_id = self._ids[old]
+            scene_id = self._view.ids[old]
             self._db.execute("UPDATE scenes SET name = ? WHERE id = ?", (new_name, scene_id))
-            self._log("rename", scene_id, {"from": old, "to": new_name})
-        self._relabel(old, new_name)
+            records.log_act(self._db, "rename", scene_id, {"from": old, "to": new_name})
+        self._view.relabel(old, new_name)
         return old, new_name
 
     def undo(self) -> Undone | None:
         """Revert the last change (learn, widen, forget or rename); None when there is none."""
         with self._transaction():
-            row = self._db.execute(
-                "SELECT id, kind, scene_id, payload FROM acts ORDER BY id DESC LIMIT 1"
-            ).fetchone()
-            if row is None:
+            act = records.last_act(self._db)
+            if act is None:
                 return None
-            act_id, kind, scene_id, payload = row
-            undo = getattr(self, f"_undo_{kind}")
-            done: Undone = undo(act_id, scene_id, json.loads(payload))
-        return done
+            act_id, kind, scene_id, payload = act
+            undo = {
+                "learn": self._undo_learn,
+                "widen": self._undo_widen,
+                "forget": self._undo_forget,
+                "rename": self._undo_rename,
+            }[kind]
+            return undo(act_id, scene_id, payload)
 
     # -- undo, one act at a time -----------------------------------------------------------
-    def _undo_learn(self, act_id: int, scene_id: int, _: dict[str, object]) -> Undone:
-        name = self._name_of(scene_id)
+    def _undo_learn(self, act_id: int, scene_id: int, _: dict[str, Any]) -> Undone:
+        name = self._view.name_of(scene_id)
         with self._transaction():
             self._db.execute("DELETE FROM scenes WHERE id = ?", (scene_id,))
             self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
-        self._evict(name)
+        self._view.evict(name)
         return Undone("learn", name)
 
-    def _undo_widen(self, act_id: int, scene_id: int, payload: dict[str, object]) -> Undone:
-        name = self._name_of(scene_id)
-        previous = SceneClass.of({f: (a, b) for f, a, b in payload["previous"]})  # type: ignore[attr-defined]
-        table, row = self._table.without_row(self._rows[name]).with_class(name, previous)
+    def _undo_widen(self, act_id: int, scene_id: int, payload: dict[str, Any]) -> Undone:
+        name = self._view.name_of(scene_id)
+        previous = records.class_of(payload["previous"])
+        table, row = self._view.table.without_row(self._view.rows[name]).with_class(name, previous)
         pairs = pairs_with(table, row)
         with self._transaction():
-            self._write_class(scene_id, previous, replace=True)
+            records.write_class(self._db, scene_id, previous, replace=True)
             self._db.execute("DELETE FROM examples WHERE id = ?", (payload["example"],))
-            self._write_block(scene_id, pairs, self._ids)
+            self._write_block(scene_id, pairs, self._view.ids)
             self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
-        self._replace(name, table, row, pairs)
+        self._view.replace(name, table, row, pairs)
         return Undone("widen", name)
 
-    def _undo_forget(self, act_id: int, scene_id: int, _: dict[str, object]) -> Undone:
+    def _undo_forget(self, act_id: int, scene_id: int, _: dict[str, Any]) -> Undone:
         (name,) = self._db.execute("SELECT name FROM scenes WHERE id = ?", (scene_id,)).fetchone()
-        rows = self._db.execute(
-            "SELECT feature, lower, upper FROM class_features WHERE scene_id = ?", (scene_id,)
-        ).fetchall()
-        scene_class = SceneClass.of({f: (a, b) for f, a, b in rows})
-        table, row = self._table.with_class(name, scene_class)
+        scene_class = records.read_class(self._db, scene_id)
+        table, row = self._view.table.with_class(name, scene_class)
         pairs = pairs_with(table, row)
         with self._transaction():
             self._db.execute("UPDATE scenes SET forgotten = 0 WHERE id = ?", (scene_id,))
-            self._write_block(scene_id, pairs, self._ids | {name: scene_id})
+            self._write_block(scene_id, pairs, self._view.ids | {name: scene_id})
             self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
-        self._admit(name, scene_id, table, row, pairs)
+        self._view.admit(name, scene_id, table, row, pairs)
         return Undone("forget", name)
 
-    def _undo_rename(self, act_id: int, scene_id: int, payload: dict[str, object]) -> Undone:
-        current, previous = self._name_of(scene_id), str(payload["from"])
+    def _undo_rename(self, act_id: int, scene_id: int, payload: dict[str, Any]) -> Undone:
+        current, previous = self._view.name_of(scene_id), str(payload["from"])
         with self._transaction():
             self._db.execute("UPDATE scenes SET name = ? WHERE id = ?", (previous, scene_id))
             self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
-        self._relabel(current, previous)
+        self._view.relabel(current, previous)
         return Undone("rename", previous, current)
 
     def refresh(self) -> bool:
@@ -341,66 +335,7 @@ class SceneMemory:
         return True
 
     def _reload(self) -> None:
-        self._ids, self._rows, self._spelling = {}, {}, {}
-        self._pairs = None
         self._load()
-        self._changed()
-
-    # -- the in-memory view ----------------------------------------------------------------
-    def _admit(
-        self, name: str, scene_id: int, table: ClassTable, row: int, pairs: dict[Pair, float]
-    ) -> None:
-        self._ids[name], self._rows[name], self._spelling[name.casefold()] = scene_id, row, name
-        self._table = table
-        self._add_pairs(pairs)
-
-    def _replace(self, name: str, table: ClassTable, row: int, pairs: dict[Pair, float]) -> None:
-        self._drop_pairs(self._ids[name])
-        self._rows[name], self._table = row, table
-        self._add_pairs(pairs)
-        self._compact_if_sparse()
-
-    def _evict(self, name: str) -> None:
-        self._table = self._table.without_row(self._rows.pop(name))
-        self._drop_pairs(self._ids.pop(name))
-        del self._spelling[name.casefold()]
-        self._compact_if_sparse()
-
-    def _relabel(self, old: str, new: str) -> None:
-        scene_id, row = self._ids.pop(old), self._rows.pop(old)
-        del self._spelling[old.casefold()]
-        table, new_row = self._table.without_row(row).with_class(new, self._table.scene_class(row))
-        self._ids[new], self._rows[new], self._spelling[new.casefold()] = scene_id, new_row, new
-        self._table = table
-        self._ids = dict(sorted(self._ids.items(), key=lambda item: item[1]))
-        self._changed()  # pairs are kept by scene id: only the labels change
-
-    def _add_pairs(self, pairs: dict[Pair, float]) -> None:
-        if self._pairs is not None and pairs:
-            self._pairs.append(
-                [self._ids[a] for a, _ in pairs],
-                [self._ids[b] for _, b in pairs],
-                list(pairs.values()),
-            )
-        self._changed()
-
-    def _changed(self) -> None:
-        self._snapshot = None
-        self.version += 1
-
-    def _drop_pairs(self, scene_id: int) -> None:
-        if self._pairs is not None:
-            self._pairs.drop_involving(scene_id)
-        self._changed()
-
-    def _compact_if_sparse(self) -> None:
-        """Drop dead rows once they outnumber the live ones (row indices are rebuilt)."""
-        if self._table.rows > 64 and len(self._table) * 2 < self._table.rows:
-            self._table = self._table.compacted()
-            self._rows = {name: row for row, name in enumerate(self._table.names)}
-
-    def _name_of(self, scene_id: int) -> str:
-        return next(name for name, i in self._ids.items() if i == scene_id)
 
     # -- writing -------------------------------------------------------------------------
     @contextmanager
@@ -442,68 +377,13 @@ class SceneMemory:
                 ) from None
             raise MemoryFileError(f"memory {self.location}: cannot be written ({error})") from None
 
-    def _insert_scene(self, name: str) -> int:
-        cursor = self._db.execute(
-            "INSERT INTO scenes (name, taught_at, fuzziness) VALUES (?, ?, ?)",
-            (name, _now(), self.settings.fuzziness),
-        )
-        return int(cursor.lastrowid or 0)
-
-    def _write_class(
-        self, scene_id: int, scene_class: SceneClass, *, replace: bool = False
-    ) -> None:
-        if replace:
-            self._db.execute("DELETE FROM class_features WHERE scene_id = ?", (scene_id,))
-        self._db.executemany(
-            "INSERT INTO class_features VALUES (?, ?, ?, ?)",
-            [(scene_id, f, s.lower, s.upper) for f, s in scene_class.items()],
-        )
-
-    def _insert_example(self, scene_id: int, example: SceneIndividual) -> int:
-        cursor = self._db.execute(
-            "INSERT INTO examples (scene_id, taught_at) VALUES (?, ?)", (scene_id, _now())
-        )
-        example_id = int(cursor.lastrowid or 0)
-        self._db.executemany(
-            "INSERT INTO example_features VALUES (?, ?, ?)",
-            [(example_id, f, c) for f, c in example.items()],
-        )
-        return example_id
-
     def _write_block(self, scene_id: int, pairs: dict[Pair, float], ids: dict[str, int]) -> None:
         """The scene's pairs against every live scene, superseding its older block."""
         sub = [ids[a] for a, _ in pairs]
         sup = [ids[b] for _, b in pairs]
         write_block(self._db, scene_id, sub, sup, list(pairs.values()))
 
-    def _log(self, kind: str, scene_id: int, payload: dict[str, object]) -> None:
-        self._db.execute(
-            "INSERT INTO acts (kind, scene_id, payload, at) VALUES (?, ?, ?, ?)",
-            (kind, scene_id, json.dumps(payload), _now()),
-        )
-
     # -- reading the file ----------------------------------------------------------------
     def _load(self) -> None:
         self._data_version = self._db.execute("PRAGMA data_version").fetchone()[0]
-        scenes = self._db.execute(
-            "SELECT id, name FROM scenes WHERE forgotten = 0 ORDER BY id"
-        ).fetchall()
-        triples: dict[int, list[tuple[str, float, float]]] = {i: [] for i, _ in scenes}
-        for scene_id, feature, lower, upper in self._db.execute(
-            "SELECT c.scene_id, c.feature, c.lower, c.upper FROM class_features c "
-            "JOIN scenes s ON s.id = c.scene_id WHERE s.forgotten = 0"
-        ):
-            triples[scene_id].append((feature, lower, upper))
-        names = [name for _, name in scenes]
-        self._table = ClassTable.from_rows(names, [triples[i] for i, _ in scenes])
-        for row, (scene_id, name) in enumerate(scenes):
-            self._ids[name], self._rows[name] = scene_id, row
-            self._spelling[name.casefold()] = name
-
-
-def _triples(scene_class: SceneClass) -> list[tuple[str, float, float]]:
-    return [(f, s.lower, s.upper) for f, s in scene_class.items()]
-
-
-def _now() -> str:
-    return dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+        self._view.reset(records.live_classes(self._db))

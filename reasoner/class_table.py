@@ -20,6 +20,7 @@ from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
+
 from scenechat.reasoner.individual import SceneIndividual
 from scenechat.reasoner.scene_class import SceneClass
 from scenechat.reasoner.shoulder import Shoulder, shoulder_values

@@ -14,6 +14,7 @@ from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
+
 from scenechat.reasoner.class_table import ClassTable
 from scenechat.reasoner.subsumption import subsumptions_of
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+
 from scenechat.reasoner.errors import ShoulderError
 
 FloatArray = npt.NDArray[np.float64]

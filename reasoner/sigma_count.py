@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+
 from scenechat.reasoner.individual import SceneIndividual, feature_name
 
 FloatArray = npt.NDArray[np.float64]

@@ -24,6 +24,7 @@ from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
+
 from scenechat.reasoner.class_table import ClassTable
 from scenechat.reasoner.scene_class import SceneClass
 from scenechat.reasoner.shoulder import shoulder_left_limits, shoulder_right_limits, shoulder_values

@@ -129,7 +129,7 @@ def _print_turn(turn: Turn, *, as_json: bool) -> None:
 def _report(result: ScriptResult) -> int:
     for failure in result.failures:
         print(f"FAILED {failure.message()}", file=sys.stderr)
-    held = result.expectations - len(result.failures)
+    held = result.expectations - sum(not f.internal for f in result.failures)
     print(
         f"{result.script}: {len(result.turns)} turns, {held} of {result.expectations} "
         "expectations held",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from hypothesis import strategies as st
+
 from scenechat.reasoner import SceneClass, SceneIndividual, Shoulder
 
 FEATURES = ("hasBookRight", "hasBookLeft", "hasCupRight", "hasCupLeft", "hasPenNear")

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import EXAMPLES, scenechat
+from tests.helpers import EXAMPLES, scenechat
 
 GOOD = {"id": "B", "types": {"Book": 1.0}, "position": [0.0, 0.4, 0.02]}
 

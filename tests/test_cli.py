@@ -10,7 +10,7 @@ from typing import Any
 
 import pytest
 
-from tests.conftest import EXAMPLES, scenechat
+from tests.helpers import EXAMPLES, scenechat
 
 REQUIRED_KEYS = {"turn", "user", "intent", "reply", "ms"}
 

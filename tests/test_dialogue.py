@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
-from scenechat.dialogue import DialogueManager, TurnEvent, understand
+
+from scenechat.dialogue import DialogueManager, TurnEvent, play, understand
 from scenechat.dialogue import manager as manager_module
-from scenechat.grounding import demo_frame, parse_frame
+from scenechat.grounding import demo_frame, load_frame, parse_frame
 from scenechat.memory import IN_MEMORY, SceneMemory
 from scenechat.reasoner import Shoulder
 
@@ -176,7 +179,7 @@ def test_a_huge_utterance_is_refused_politely(manager: DialogueManager) -> None:
 def test_turns_are_numbered_and_timed(manager: DialogueManager) -> None:
     first, second = manager.handle("help"), manager.handle("what is this?")
     assert (first.number, second.number) == (1, 2)
-    assert 0.0 < second.ms < 1000.0
+    assert second.ms > 0.0  # how fast is the benchmarks' business, not a unit test's
 
 
 def test_a_failing_observer_is_dropped_and_the_conversation_goes_on(
@@ -275,3 +278,50 @@ def test_why_when_nothing_fits_explains_the_closest_scene_by_what_it_lacks() -> 
     assert reply.startswith("Nothing I know fits this scene; the closest is 'reading desk'.")
     assert "because of hasBookRight: 'reading desk' needs hasBookRight 0.80 or more" in reply
     assert "this scene has none, which gives 0.00" in reply
+
+
+def test_every_intent_has_a_handler() -> None:
+    from scenechat.dialogue.request import INTENTS  # noqa: PLC0415
+
+    assert set(manager_module.HANDLERS) == set(INTENTS)
+
+
+def test_a_frame_file_named_like_the_demo_is_not_editable(tmp_path: Path) -> None:
+    """Whether percepts may be changed is where they came from, not what the file is called."""
+    frame_file = tmp_path / "demo-room.json"
+    frame_file.write_text(
+        '{"objects": [{"id": "B", "types": {"Book": 1.0}, "position": [0, 0.4, 0]}]}'
+    )
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=load_frame(frame_file))
+    turn = robot.handle("put a cup to the right of B")
+    assert "I can only change the demo table" in turn.reply
+    assert robot.world.frame.object_ids() == ("B",)
+    demo = DialogueManager(SceneMemory.open(IN_MEMORY))
+    assert "I put a cup (C) right of B" in demo.handle("put a cup to the right of B").reply
+
+
+def test_a_script_fails_on_an_internal_error_without_an_expectation(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def broken(*_: object) -> None:
+        raise ZeroDivisionError("division by zero")
+
+    monkeypatch.setitem(manager_module.HANDLERS, "list", broken)
+    script = tmp_path / "bug.dialogue"
+    script.write_text("help\nwhat do you know?\nhelp\n")
+    result = play(DialogueManager(SceneMemory.open(IN_MEMORY)), script)
+    assert result.expectations == 0
+    assert [f.line_number for f in result.failures] == [2]
+    assert "hit an internal error" in result.failures[0].message()
+    assert len(result.turns) == 3  # the script still played to its end
+
+
+def test_turns_say_how_they_were_understood(manager: DialogueManager) -> None:
+    turn = manager.handle("rename the reading desk to study")
+    assert turn.understood == {
+        "intent": "rename",
+        "confidence": 1.0,
+        "name": "reading desk",
+        "new_name": "study",
+    }
+    assert turn.to_json()["understood"]["intent"] == "rename"

@@ -10,8 +10,7 @@ from pathlib import Path
 
 from scenechat.memory import SceneMemory
 from scenechat.reasoner import ClassTable, hierarchy_of
-
-from tests.conftest import start_scenechat
+from tests.helpers import start_scenechat
 
 SCENES = 40
 

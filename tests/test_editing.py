@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from scenechat.dialogue import DialogueManager
 from scenechat.grounding import demo_frame
 from scenechat.grounding.editing import STEP_M, with_moved, with_object, with_placed, without

@@ -7,8 +7,7 @@ import sys
 from pathlib import Path
 
 from scenechat.viz.reading import transcript
-
-from tests.conftest import EXAMPLES
+from tests.helpers import EXAMPLES
 
 
 def run_example(name: str, *arguments: str, cwd: Path) -> str:

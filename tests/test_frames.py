@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
+
 from scenechat.grounding import (
     DEFAULT_SIZE_M,
     FrameError,
@@ -13,8 +14,7 @@ from scenechat.grounding import (
     parse_frame,
     parse_frame_text,
 )
-
-from tests.conftest import EXAMPLES
+from tests.helpers import EXAMPLES
 
 GOOD_OBJECT = {"id": "B", "types": {"Book": 1.0}, "position": [0.0, 0.4, 0.02]}
 

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+
 from scenechat.dialogue import DialogueManager, ScriptError, parse_script, play, understand
 from scenechat.grounding import FrameError, demo_frame, parse_frame, parse_frame_text
 from scenechat.memory import IN_MEMORY, SceneMemory
@@ -80,8 +81,8 @@ def test_the_manager_answers_any_sequence_of_utterances(texts: list[str]) -> Non
     manager = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
     for text in texts:
         turn = manager.handle(text)
-        assert isinstance(turn.reply, str)
         assert turn.reply
+        assert not turn.internal, f"{text!r} hit a bug of ours: {turn.error}"
 
 
 def refusal(parse: Callable[[], object]) -> str | None:

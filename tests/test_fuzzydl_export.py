@@ -9,11 +9,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+
 from scenechat.memory import IN_MEMORY, SceneMemory
 from scenechat.memory.fuzzydl_export import example_name, scene_identifiers, write_knowledge_base
 from scenechat.reasoner import ClassTable, SceneIndividual, recognition_degrees
-
-from tests.conftest import scenechat
+from tests.helpers import scenechat
 
 CONFIG = """[DEFAULT]
 debugPrint = False

@@ -15,9 +15,9 @@ from functools import cache
 from typing import Any
 
 import pytest
-from scenechat.reasoner import ClassTable, SceneClass, SceneIndividual, recognition_degrees
 
-from tests.conftest import DATA
+from scenechat.reasoner import ClassTable, SceneClass, SceneIndividual, recognition_degrees
+from tests.helpers import DATA
 
 TOLERANCE = 0.004
 SKIPPED_KINDS = {"after_empty", "after_missing_own_class"}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from scenechat.reasoner import chain_degree, reduced
 
 

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+
 from scenechat.memory import (
     IN_MEMORY,
     MemoryFileError,
@@ -244,3 +245,26 @@ def test_a_memory_older_than_any_migration_is_refused_untouched(tmp_path: Path) 
     with pytest.raises(MemoryFileError, match="no migration from schema 0"):
         SceneMemory.open(path)
     assert digest(path) == before
+
+
+@pytest.mark.parametrize(
+    ("name", "why"),
+    [
+        ("", "a scene needs a name"),
+        ("   ", "a scene needs a name"),
+        ("x" * 81, "at most 80 characters"),
+        ("desk\x07", "control characters"),
+        ("desk\ud800", "not valid UTF-8"),
+    ],
+)
+def test_the_memory_itself_refuses_names_it_cannot_hold(name: str, why: str) -> None:
+    """Checked where names enter the memory, whoever calls it, not only by the dialogue."""
+    memory = SceneMemory.open(IN_MEMORY)
+    scene = SceneIndividual.of({"hasBookRight": 0.8})
+    with pytest.raises(SceneNameError, match=why):
+        memory.learn(name, scene)
+    assert memory.names() == ()
+    memory.learn("desk", scene)
+    with pytest.raises(SceneNameError, match=why):
+        memory.rename("desk", name)
+    assert memory.names() == ("desk",)

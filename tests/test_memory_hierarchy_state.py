@@ -14,9 +14,9 @@ from pathlib import Path
 from hypothesis import settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
+
 from scenechat.memory import SceneMemory
 from scenechat.reasoner import ClassTable, GeneralisationError, SceneIndividual, hierarchy_of
-
 from tests import strategies as sst
 
 NAMES = ("a", "b", "c", "d", "e")

@@ -12,10 +12,10 @@ import sqlite3
 from pathlib import Path
 
 import pytest
+
 from scenechat.memory import SceneMemory, Undone
 from scenechat.reasoner import ClassTable, Shoulder, hierarchy_of
-
-from tests.conftest import DATA, scenechat
+from tests.helpers import DATA, scenechat
 
 
 def exact(memory: SceneMemory) -> dict[tuple[str, str], float]:

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from scenechat.reasoner import (
     ClassTable,
     Hierarchy,
@@ -24,7 +25,6 @@ from scenechat.reasoner import (
     sigma_counts,
     subsumption_degree,
 )
-
 from tests import strategies as sst
 
 EPSILON = 1e-9

@@ -13,14 +13,14 @@ from pathlib import Path
 
 import pytest
 from rerun.chunk import RrdReader
+
 from scenechat.dialogue import DialogueManager
 from scenechat.grounding import demo_frame
 from scenechat.memory import IN_MEMORY, SceneMemory
 from scenechat.viz import paths, turn_logging
 from scenechat.viz.reading import entity_rows, transcript
 from scenechat.viz.recorder import open_recorder
-
-from tests.conftest import (
+from tests.helpers import (
     EXAMPLES,
     SCENECHAT,
     read_until,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from scenechat.grounding import demo_frame, ground, parse_frame, placement, related_to, resolve
 
 

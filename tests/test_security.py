@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import read_until, say, start_scenechat
+from tests.helpers import read_until, say, start_scenechat
 
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("reasoner", "grounding", "dialogue", "viz")

@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+
 from scenechat.grounding import ground, parse_frame
 from scenechat.grounding.spatial import (
     above_degrees,

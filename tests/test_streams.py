@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import SCENECHAT, read_until, say, scenechat, start_scenechat
+from tests.helpers import SCENECHAT, read_until, say, scenechat, start_scenechat
 
 TWO_BOOKS = {
     "objects": [

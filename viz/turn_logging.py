@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+
 from scenechat.dialogue.turn import TurnEvent
 from scenechat.grounding import GroundedScene
 from scenechat.grounding.frame import laid_out

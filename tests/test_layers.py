@@ -1,0 +1,112 @@
+"""The house: one import name, layers whose imports run one way, modules of one concept each."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+LAYERS = ("reasoner", "grounding", "memory", "dialogue", "viz", "scenechat")
+MAY_IMPORT = {
+    "reasoner": set(),
+    "grounding": {"reasoner"},
+    "memory": {"reasoner"},
+    "dialogue": {"reasoner", "grounding", "memory"},
+    "viz": {"reasoner", "grounding", "memory", "dialogue"},
+    "scenechat": {"reasoner", "grounding", "memory", "dialogue", "viz"},
+}
+"""reasoner <- grounding, memory <- dialogue <- viz <- scenechat: nothing runs back."""
+
+
+def modules(layer: str) -> list[Path]:
+    return sorted((ROOT / layer).rglob("*.py"))
+
+
+def imported_layers(path: Path) -> set[str]:
+    """The scenechat layers a module imports, at any depth of the file (lazy imports too)."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        names = []
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names = [node.module]
+        for name in names:
+            parts = name.split(".")
+            if parts[0] in LAYERS[:-1]:
+                found.add(parts[0])  # a bare top-level name: the old layout, never allowed
+            elif parts[0] == "scenechat":
+                found.add(parts[1] if len(parts) > 1 and parts[1] in LAYERS else "scenechat")
+    return found
+
+
+@pytest.mark.parametrize("layer", LAYERS)
+def test_each_layer_imports_only_the_layers_before_it(layer: str) -> None:
+    wrong = {
+        str(path.relative_to(ROOT)): sorted(imported_layers(path) - MAY_IMPORT[layer] - {layer})
+        for path in modules(layer)
+    }
+    assert {path: names for path, names in wrong.items() if names} == {}
+
+
+def test_no_layer_uses_a_bare_top_level_import_name() -> None:
+    for layer in LAYERS:
+        for path in modules(layer):
+            tree = ast.parse(path.read_text(encoding="utf-8"))
+            for node in ast.walk(tree):
+                if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                    assert node.module.split(".")[0] not in LAYERS[:-1], (path, node.module)
+
+
+def test_only_viz_imports_rerun() -> None:
+    for layer in LAYERS:
+        for path in modules(layer):
+            text = path.read_text(encoding="utf-8")
+            uses_rerun = "import rerun" in text or "from rerun" in text
+            assert not uses_rerun or layer == "viz", path
+
+
+def test_no_module_is_over_400_lines() -> None:
+    long = {
+        str(path.relative_to(ROOT)): n
+        for layer in LAYERS
+        for path in modules(layer)
+        if (n := len(path.read_text(encoding="utf-8").splitlines())) > 400
+    }
+    assert long == {}
+
+
+def test_a_wheel_installs_only_the_import_name_scenechat(tmp_path: Path) -> None:
+    built = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "--quiet",
+            "--wheel-dir",
+            str(tmp_path),
+            str(ROOT),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+        cwd=tmp_path,
+    )
+    assert built.returncode == 0, built.stderr
+    (wheel,) = tmp_path.glob("scenechat-*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    top = {name.split("/")[0] for name in names if not name.split("/")[0].endswith(".dist-info")}
+    assert top == {"scenechat"}
+    for layer in ("reasoner", "grounding", "memory", "dialogue", "viz"):
+        assert f"scenechat/{layer}/__init__.py" in names
+    assert "scenechat/grounding/demo_tables/S1.json" in names
+    assert "scenechat/py.typed" in names
