@@ -1,6 +1,6 @@
 """Dialogue scripts: conversations written down, played back, and checked.
 
-Format (INTERFACES.md): `#` comments and blank lines are ignored; `!percepts PATH` or
+Format (docs/interfaces.md): `#` comments and blank lines are ignored; `!percepts PATH` or
 `!percepts {...}` replaces the percepts (a path is relative to the script); `< TEXT` expects the
 reply to the previous utterance to contain TEXT (case-insensitive, white space folded); any other
 line is an utterance. A failed directive is reported as an `error` turn and the script goes on.

@@ -51,7 +51,7 @@ class Edges(Sequence[Subsumption]):
 
 @dataclass(frozen=True)
 class Turn:
-    """One turn, in the shape of INTERFACES.md's JSON turn output."""
+    """One turn, in the shape of docs/interfaces.md's JSON turn output."""
 
     number: int
     user: str

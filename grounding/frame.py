@@ -1,4 +1,4 @@
-"""The percept frame of INTERFACES.md, validated once at the boundary.
+"""The percept frame of docs/interfaces.md, validated once at the boundary.
 
 Everything below this module trusts a `Frame`: ids are unique, degrees lie in [0, 1], numbers are
 finite, relation words are known. Every refusal is a single `FrameError` whose message names the

@@ -1,4 +1,4 @@
-"""The `scenechat` command line (INTERFACES.md, "Command line").
+"""The `scenechat` command line (docs/interfaces.md, "Command line").
 
     scenechat [chat] [options]       talk to the robot (the embedded demo table by default)
     scenechat run SCRIPT... [opts]   play dialogue scripts; exit 0 only if every expectation held

@@ -1,6 +1,6 @@
 """A pytest plugin: every `*.dialogue` file under the tests is a test of its own.
 
-A dialogue file is a dialogue script (INTERFACES.md). pytest plays it against a fresh memory
+A dialogue file is a dialogue script (docs/interfaces.md). pytest plays it against a fresh memory
 that keeps nothing (`:memory:`) on the demo table, paths relative to the file, and fails the
 test with the line, the expectation and the actual reply of every expectation that did not
 hold. Installed with scenechat (the `pytest11` entry point), so a project that uses scenechat

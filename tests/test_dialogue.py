@@ -219,7 +219,7 @@ def test_an_internal_error_becomes_an_error_turn_and_the_chat_goes_on(
 
 
 def test_an_answered_question_is_recorded_as_what_the_person_said() -> None:
-    """INTERFACES.md: `user` is the utterance as received, also when it answers a question."""
+    """docs/interfaces.md: `user` is the utterance as received, also when it answers a question."""
     manager = DialogueManager(SceneMemory.open(IN_MEMORY))  # the editable demo table
     manager.handle("put a cup to the right of D")
     manager.handle("put a cup to the left of B")

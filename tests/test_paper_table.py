@@ -1,4 +1,4 @@
-"""The paper's Table 1 and hierarchy, checked against SEMANTICS.md's hand-derived numbers."""
+"""The paper's Table 1 and hierarchy, checked against docs/semantics.md's hand-derived numbers."""
 
 from __future__ import annotations
 

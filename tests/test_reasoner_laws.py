@@ -88,7 +88,7 @@ def test_subsumption_bounds_recognition_lukasiewicz_modus_ponens(
 
 
 def shoulder_by_hand(shoulder: Shoulder, v: float) -> float:
-    """fuzzyDL's right shoulder, written out from SEMANTICS.md and the fixture's rule 3."""
+    """fuzzyDL's right shoulder, written out from docs/semantics.md and the fixture's rule 3."""
     a, b = shoulder.lower, shoulder.upper
     if v >= b and v > 0:
         return 1.0

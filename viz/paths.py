@@ -1,4 +1,4 @@
-"""Entity paths of the recording, in one place (INTERFACES.md, "Recording")."""
+"""Entity paths of the recording, in one place (docs/interfaces.md, "Recording")."""
 
 from __future__ import annotations
 
