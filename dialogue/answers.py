@@ -14,15 +14,17 @@ from scenechat.dialogue.choice import Choice
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.questions import (
     AskName,
+    ChooseReading,
     ConfirmForget,
     ConfirmReading,
+    ConfirmRequest,
     ConfirmWiden,
     Question,
 )
 from scenechat.dialogue.request import Request
 from scenechat.dialogue.scene_intents import forget, teach_as, widen
 from scenechat.dialogue.turn import Turn
-from scenechat.dialogue.understanding import clean_name, strip_article
+from scenechat.dialogue.understanding import ASK_BELOW, bare_name
 
 
 def answer_question(
@@ -31,11 +33,20 @@ def answer_question(
     """The turn that answers `question` with `utterance`, or None: a new utterance."""
     if isinstance(question, Choice):
         return _chose(ctx, utterance, request, question)
-    if isinstance(question, AskName) and request.intent == "unknown":
-        return teach_as(ctx, utterance, clean_name(strip_article(utterance)))
+    if isinstance(question, ChooseReading):
+        return _chose_reading(ctx, utterance, request, question)
+    if isinstance(question, AskName) and _bare_answer(request):
+        return teach_as(ctx, utterance, bare_name(utterance))
     if request.intent not in ("yes", "no"):
         return None
     return _confirmed(ctx, utterance, question, accept=request.intent == "yes")
+
+
+def _bare_answer(request: Request) -> bool:
+    """An answer to "what is it?" that is only a name ("a kitchen"), not a new request."""
+    if request.intent in ("unknown", "out_of_domain"):
+        return True
+    return (request.intent == "teach" and request.name is None) or request.confidence < ASK_BELOW
 
 
 def _confirmed(ctx: Context, utterance: str, question: Question, *, accept: bool) -> Turn:
@@ -48,6 +59,8 @@ def _confirmed(ctx: Context, utterance: str, question: Question, *, accept: bool
         return forget(ctx, utterance, Request("forget", name=question.name))
     if isinstance(question, ConfirmWiden):
         return widen(ctx, utterance, question)
+    if isinstance(question, ConfirmRequest):
+        return ctx.perform(utterance, question.request)
     return ctx.turn(utterance, "clarify", "Tell me its name: say 'this is a ...'.")
 
 
@@ -57,6 +70,28 @@ def _declined(ctx: Context, utterance: str, question: Question) -> Turn:
     if isinstance(question, ConfirmWiden):
         return ctx.turn(utterance, "teach", f"All right, {question.name!r} stays as it was.")
     return ctx.turn(utterance, "clarify", "All right.")
+
+
+FIRST = frozenset({"first", "1", "1st", "former", "the first", "the first one", "first one"})
+SECOND = frozenset({"second", "2", "2nd", "latter", "the second", "the second one", "second one"})
+
+
+def _chose_reading(
+    ctx: Context, utterance: str, request: Request, question: ChooseReading
+) -> Turn | None:
+    """ "the first", "the second", a yes (the first), a no, or words that read as one of them."""
+    said = " ".join(utterance.casefold().strip(" .!?").split())
+    first, second = question.readings
+    if said in FIRST or request.intent == "yes":
+        return ctx.perform(utterance, first)
+    if said in SECOND:
+        return ctx.perform(utterance, second)
+    if request.intent == "no" or said in ("neither", "none", "neither of them"):
+        return ctx.turn(utterance, "clarify", "All right.")
+    matching = [r for r in question.readings if r.intent == request.intent]
+    if len(matching) == 1 and request.confidence >= ASK_BELOW:
+        return ctx.perform(utterance, matching[0])
+    return None
 
 
 def _chose(ctx: Context, utterance: str, request: Request, choice: Choice) -> Turn | None:

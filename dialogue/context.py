@@ -13,6 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from scenechat.dialogue.questions import Question
+from scenechat.dialogue.request import Request
 from scenechat.dialogue.turn import Match, Subsumption, Turn
 from scenechat.grounding import Frame, GroundedScene, ground
 from scenechat.memory import SceneMemory
@@ -31,12 +32,15 @@ class Context:
         world: GroundedScene,
         synonyms: Mapping[str, str],
         answer: Callable[[str], Turn],
+        perform: Callable[[str, Request], Turn],
     ) -> None:
-        """`answer` plays an utterance through the manager again (a confirmed reading)."""
+        """`answer` plays an utterance through the manager again (a confirmed reading);
+        `perform` carries out a request already read (a reading the person chose)."""
         self.memory = memory
         self.world = world
         self.synonyms = dict(synonyms)
         self.answer = answer
+        self.perform = perform
         self.number = 0
         self.question: Question | None = None
         """What the robot asked and waits to have answered (at most one thing)."""

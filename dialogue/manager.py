@@ -11,6 +11,7 @@ break a conversation.
 from __future__ import annotations
 
 import os
+import re
 import sys
 import time
 import traceback
@@ -21,10 +22,21 @@ from typing import Final
 from scenechat.dialogue import comparison_intents, replies, scene_intents, table_intents
 from scenechat.dialogue.answers import answer_question
 from scenechat.dialogue.context import Context
-from scenechat.dialogue.questions import ConfirmReading
+from scenechat.dialogue.language import help_text
+from scenechat.dialogue.questions import ChooseReading, ConfirmReading, ConfirmRequest
+from scenechat.dialogue.readings import what_it_would_do
 from scenechat.dialogue.request import Intent, Request
 from scenechat.dialogue.turn import Turn, TurnEvent
-from scenechat.dialogue.understanding import MAX_UTTERANCE_CHARS, understand
+from scenechat.dialogue.understanding import (
+    ASK_BELOW,
+    CLOSE_READINGS,
+    CONFIRM_BELOW,
+    MAX_UTTERANCE_CHARS,
+    MEMORY_CHANGING,
+    Reading,
+    complete,
+    read,
+)
 from scenechat.grounding import DEFAULT_SYNONYMS, Frame, GroundedScene, demo_frame, ground
 from scenechat.memory import SceneMemory
 from scenechat.reasoner import Hierarchy, ScenechatError
@@ -36,7 +48,7 @@ CONFIRM_WHEN_GUESSED = frozenset({"teach", "forget", "rename", "undo", "yes", "n
 
 
 def _help(ctx: Context, utterance: str, _: Request) -> Turn:
-    return ctx.turn(utterance, "help", replies.HELP)
+    return ctx.turn(utterance, "help", help_text())
 
 
 def _quit(ctx: Context, utterance: str, _: Request) -> Turn:
@@ -51,8 +63,8 @@ def _out_of_domain(ctx: Context, utterance: str, _: Request) -> Turn:
     return ctx.turn(utterance, "unknown", replies.OUT_OF_DOMAIN)
 
 
-def _unknown(ctx: Context, utterance: str, _: Request) -> Turn:
-    return ctx.turn(utterance, "unknown", replies.NOT_UNDERSTOOD)
+def _unknown(ctx: Context, utterance: str, request: Request) -> Turn:
+    return ctx.turn(utterance, "unknown", _not_understood(request))
 
 
 HANDLERS: Final[Mapping[Intent, Handler]] = {
@@ -77,6 +89,59 @@ HANDLERS: Final[Mapping[Intent, Handler]] = {
 """Each intent's handler; a test checks that every intent has one."""
 
 
+def _unclear(ctx: Context, utterance: str, reading: Reading) -> Turn | None:
+    """The question to ask instead of acting on a reading that is not clear, or None.
+
+    Below `ASK_BELOW`, or with a runner-up within `CLOSE_READINGS`, the robot asks which was
+    meant; a reading that would change the memory is confirmed below `CONFIRM_BELOW` and
+    whenever its key words were typo-corrected."""
+    request, other = reading.request, reading.runner_up
+    if request.intent == "unknown" or not complete(request):
+        return None  # the handler says what it needs ("a scene needs a name")
+    close = other is not None and request.confidence - other.confidence < CLOSE_READINGS
+    if other is not None and (close or request.confidence < ASK_BELOW):
+        ctx.ask(ChooseReading((request, other)))
+        reply = f"Do you want me to {what_it_would_do(request)}, or to {what_it_would_do(other)}?"
+        return ctx.turn(utterance, "clarify", reply)
+    if request.confidence < ASK_BELOW:
+        return ctx.turn(utterance, "unknown", _not_understood(request))
+    if request.intent in CONFIRM_WHEN_GUESSED and request.corrected is not None:
+        ctx.ask(ConfirmReading(request.corrected))
+        return ctx.turn(
+            utterance, "clarify", f"Did you mean \u201c{request.corrected}\u201d? (yes/no)"
+        )
+    if request.intent in MEMORY_CHANGING and request.confidence < CONFIRM_BELOW:
+        ctx.ask(ConfirmRequest(request))
+        return ctx.turn(utterance, "clarify", f"Shall I {what_it_would_do(request)}? (yes/no)")
+    return None
+
+
+def _not_understood(request: Request) -> str:
+    if request.closest is None:
+        return replies.NOT_UNDERSTOOD
+    return f"I did not understand that. Did you mean: {request.closest}? Say 'help' for more."
+
+
+_TERMINAL_CODES = re.compile(r"\x1b\[[0-9;?]*[A-Za-z]")
+
+
+def _unreadable(utterance: str) -> str | None:
+    """Why an utterance cannot be read as words at all, or None."""
+    if any("\ud800" <= ch <= "\udfff" for ch in utterance):
+        return "that is not valid UTF-8 text; type it again"
+    if any(not ch.isprintable() and ch not in "\t\n\r" for ch in utterance):
+        return "that has control characters in it; type it again without them"
+    return None
+
+
+def _things(world: GroundedScene, synonyms: Mapping[str, str]) -> list[str]:
+    """The words for what is on the table: ids, type names (and plurals), synonyms."""
+    types = {t.casefold() for t in world.type_names}
+    words = [o.id for o in world.frame.objects]
+    words += [*types, *(t + "s" for t in types)]
+    return words + [word for word, type_name in synonyms.items() if type_name.casefold() in types]
+
+
 class DialogueManager:
     """Turns utterances into turns; holds the conversation's context."""
 
@@ -91,7 +156,9 @@ class DialogueManager:
         """`feed`, when given, is asked before every turn for newer percepts (a stream);
         `synonyms` maps the words people say to type names (mug -> Cup)."""
         world = ground(frame if frame is not None else demo_frame())
-        self.context = Context(memory, world=world, synonyms=synonyms, answer=self._answer)
+        self.context = Context(
+            memory, world=world, synonyms=synonyms, answer=self._answer, perform=self._perform
+        )
         self.memory = memory
         self.finished = False
         self._feed = feed
@@ -153,28 +220,34 @@ class DialogueManager:
                 f"That is too long for me: say it in at most {MAX_UTTERANCE_CHARS} characters.",
                 error=f"utterance of {len(utterance)} characters; at most {MAX_UTTERANCE_CHARS}",
             )
-        request = understand(utterance)
-        turn = self._answered(utterance, request)
-        return (
-            turn if turn.understood is not None else replace(turn, understood=request.understood())
-        )
+        words = _TERMINAL_CODES.sub("", utterance)  # colours pasted from a terminal
+        if (refusal := _unreadable(words)) is not None:
+            return ctx.turn(utterance, "error", f"Sorry: {refusal}.", error=refusal)
+        reading = read(words, names=self.memory.names(), things=_things(ctx.world, ctx.synonyms))
+        turn = self._answered(utterance, reading)
+        if turn.understood is not None:  # a replayed reading says how it was understood
+            return turn
+        return replace(turn, understood=reading.request.understood())
 
-    def _answered(self, utterance: str, request: Request) -> Turn:
-        ctx = self.context
+    def _answered(self, utterance: str, reading: Reading) -> Turn:
+        ctx, request = self.context, reading.request
         question, ctx.question = ctx.question, None
         if question is not None:
             answered = answer_question(ctx, utterance, request, question)
             if answered is not None:
                 return answered
-        if request.corrected is not None and request.intent in CONFIRM_WHEN_GUESSED:
-            ctx.ask(ConfirmReading(request.corrected))
-            reply = f"Did you mean \u201c{request.corrected}\u201d? (yes/no)"
-            return ctx.turn(utterance, "clarify", reply)
+        if (asked := _unclear(ctx, utterance, reading)) is not None:
+            return asked
         turn = HANDLERS[request.intent](ctx, utterance, request)
         if request.corrected is not None:
             reply = f"(I took that as \u201c{request.corrected}\u201d.) {turn.reply}"
             turn = replace(turn, reply=reply)
         return turn
+
+    def _perform(self, utterance: str, request: Request) -> Turn:
+        """A reading the person chose or confirmed, carried out as read."""
+        turn = HANDLERS[request.intent](self.context, utterance, request)
+        return replace(turn, understood={**request.understood(), "confidence": 1.0})
 
     def _internal_error(self, utterance: str, error: Exception) -> Turn:
         message = f"an internal error stopped me ({type(error).__name__}: {error})"

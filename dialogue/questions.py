@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from scenechat.dialogue.choice import Choice
+from scenechat.dialogue.request import Request
 from scenechat.reasoner import SceneIndividual
 
 
@@ -42,5 +43,23 @@ class AskName:
     example: SceneIndividual
 
 
-Question = ConfirmReading | ConfirmWiden | ConfirmForget | AskName | Choice
+@dataclass(frozen=True, slots=True)
+class ConfirmRequest:
+    """ "Shall I forget the scene 'cafe'?": a reading that would change the memory, asked about
+    because it was not clear; yes carries it out."""
+
+    request: Request
+
+
+@dataclass(frozen=True, slots=True)
+class ChooseReading:
+    """ "Do you want me to learn this as 'tea corner', or to compare it with 'tea table'?"."""
+
+    readings: tuple[Request, Request]
+
+
+Question = (
+    ConfirmReading | ConfirmWiden | ConfirmForget | AskName | Choice | ConfirmRequest
+    | ChooseReading
+)  # fmt: skip
 """Everything the robot may be waiting on; `Choice` is "which one do you mean?"."""

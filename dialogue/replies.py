@@ -81,25 +81,6 @@ def dropped_text(before: Mapping[str, Shoulder], after: Mapping[str, Shoulder]) 
 GOODBYE = "Goodbye. I keep what I learned."
 NOT_UNDERSTOOD = "I did not understand that. Say 'help' to hear what I understand."
 OUT_OF_DOMAIN = (
-    "That is not something I can do: I learn and recognise table scenes. Show me a table and "
-    "say 'this is a ...', or ask 'what does this look like?'. Say 'help' for more."
+    "That is not something I can do: I learn scenes on the table and recognise them. Say "
+    "'this is a ...' to teach me one, or ask 'what does this look like?'; 'help' says more."
 )
-
-HELP = """I understand:
-  this is a NAME / call this a NAME      learn the scene in front of me as NAME
-  what does this look like? / what is this?   recognise it against what I know
-  is this a NAME? / how similar is this to a NAME?   how much this scene is NAME
-  why? / why not a NAME?                 explain a degree, feature by feature
-  what would make this a NAME?           what this scene lacks to be NAME
-  how alike are NAME and NAME?           how two learned scenes relate
-  what do you see? / where is the cup?   describe the table / find an object on it
-  what is left of the book?              what stands in a relation to an object
-  what do you know?                      list the scenes I learned and how they relate
-  forget NAME / rename NAME to NEW       forget or rename a scene
-  undo                                   take back the last change (teach, forget, rename)
-  show scene 1 / 2 / 3                   switch the demo table to one of the paper's scenes
-  put a cup right of the book / move the book left / move the cup next to D / remove the cup
-                                         change the demo table
-  help / quit                            this text / end the conversation
-I ask when I am not sure what you mean; answer yes or no, with a name, or, when I ask which
-object you mean, with its id (C2), its place (the second) or more words (the one near D)."""

@@ -72,6 +72,8 @@ class Request:
     missing: bool = False
     confidence: float = 1.0
     corrected: str | None = None
+    closest: str | None = None
+    """For an `unknown` utterance: the phrasing of the likeliest thing it can do."""
 
     def slots(self) -> dict[str, Any]:
         """The slots that were filled, by their INTERFACES names."""

@@ -1,265 +1,293 @@
-"""Utterance understanding: from a line of text to a request the manager can act on.
+"""Utterance understanding: from a line of text to the request it most likely makes.
 
-A small set of anchored patterns per intent, tried in order, over a normalised utterance
-(case folded, white space collapsed, closing punctuation dropped). Scene names keep the spelling
-the person typed. Anything else is `unknown`, and the reply says what the robot does understand.
+Three steps, each over the one description of the language (language.toml):
+1. the words (wording.py): lower case, contractions spelt out, typos in the language's own
+   words fixed, every word still pointing at what was typed;
+2. the intent (intent_model.py): nearest examples, with learned scene names, object words and
+   numbers replaced by placeholders, so "delete the breakfast table" (a scene) and "delete the
+   red mug" (an object) look like what they are;
+3. the slots (slot_reading.py): the best template of each likely intent; a matching template
+   also counts for its intent.
+The result carries a confidence in [0, 1]; the manager asks instead of acting below
+`ASK_BELOW`, and confirms a memory-changing reading below `CONFIRM_BELOW`.
 """
 
 from __future__ import annotations
 
-import re
-from collections.abc import Callable
-from dataclasses import replace
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, replace
 
-from scenechat.dialogue.request import INTENTS, Request
-from scenechat.grounding.referring import relation_named
+from scenechat.dialogue.intent_model import Scores
+from scenechat.dialogue.language import forms
+from scenechat.dialogue.reading_model import (
+    COMMON_THINGS,
+    THING,
+    Names,
+    language,
+    model,
+    name_index,
+    placeholders,
+)
+from scenechat.dialogue.request import Intent, Request
+from scenechat.dialogue.slot_reading import SlotReading, read_slots
+from scenechat.dialogue.wording import Wording, words_of
 
 MAX_UTTERANCE_CHARS = 2_000
+ASK_BELOW = 0.45
+"""Below this confidence the robot asks what was meant instead of acting."""
+CONFIRM_BELOW = 0.8
+"""A reading that would change the memory is confirmed first below this confidence."""
+CLOSE_READINGS = 0.12
+"""Two readings whose confidences are this close make the robot ask which one was meant."""
+UNKNOWN_BELOW = 0.22
+"""A best intent score under this (cosine with its nearest examples) understands nothing."""
+NOTHING_BELOW = 0.15
+"""A best reading less sure than this is no reading: "I did not understand; did you mean"."""
+TEMPLATE_BONUS = 0.3
+TEMPERATURE = 0.07
+MEMORY_CHANGING: frozenset[Intent] = frozenset({"teach", "forget", "rename", "undo"})
+ABOUT_LEARNED: dict[Intent, float] = {
+    "similarity": 0.3,
+    "explain": 0.3,
+    "forget": 0.1,
+    "rename": 0.1,
+}
+"""A reading about learned scenes that names none of them (not even spelt close) is less
+likely by this much: "this is a breakfast table" teaches it rather than comparing with a scene
+not known, and "how similar are cats and dogs" is not about scenes at all. A forget or rename
+of an unknown name is still one (the robot says which scenes it knows)."""
+KNOWN_NAME_SCORE = 70.0
+ABOUT_OBJECTS: frozenset[Intent] = frozenset({"locate", "edit"})
+UNKNOWN_THING_COST = 0.2
+"""Likewise a reading about objects whose phrase has no word for anything on a table."""
+EVIDENCE_FLOOR = 0.35
+EVIDENCE_FULL = 0.7
+"""The best reading's evidence from which confidence is its softmax share in full."""
+NEEDS: dict[Intent, tuple[frozenset[str], ...]] = {
+    "teach": (frozenset({"name"}),),
+    "forget": (frozenset({"name"}),),
+    "rename": (frozenset({"name", "new_name"}),),
+    "similarity": (frozenset({"name"}),),
+    "locate": (frozenset({"object"}), frozenset({"relation", "landmark"})),
+    "edit": (frozenset({"scene_number"}), frozenset({"object"})),
+}
+"""The slots without which a reading of the intent is incomplete (any one set suffices)."""
 
-_ARTICLE = r"(?:(?:a|an|the|my|our)\s+)?"
-_NAME = r"(?P<name>.+)"
+
+@dataclass(frozen=True, slots=True)
+class Reading:
+    """The best request and, when another reading came close, that one."""
+
+    request: Request
+    runner_up: Request | None = None
 
 
-_PATTERNS: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
-    (intent, re.compile(pattern, re.IGNORECASE))
-    for intent, pattern in (
-        ("help", r"(?:help|\?|what can (?:i|you) (?:say|do)|commands)"),
-        ("quit", r"(?:quit|exit|bye|goodbye|good bye|q)"),
-        (
-            "list",
-            r"(?:what do you know|what (?:scenes )?have you (?:learned|learnt)|list(?: scenes)?"
-            r"|which scenes do you know|what scenes do you know|show (?:me )?(?:the )?hierarchy)",
-        ),
-        (
-            "recognise",
-            r"(?:what does (?:this|it) look like|what (?:is|'s) (?:this|it)(?: scene)?|what's this"
-            r"|recogni[sz]e(?: this)?(?: scene)?|what scene is this|what do you think this is)",
-        ),
-        (
-            "edit",
-            r"(?:show|use|switch to|load|go to)(?: me)?(?: the)?(?: demo)?(?: scene| table)?\s*"
-            r"(?P<argument>s?\s*[1-3]|one|two|three)",
-        ),
-        (
-            "move_to",  # an object already on the table, to a place by another one
-            r"(?:move|put|place|set)\s+(?!(?:a|an|another|one more)\s)(?P<name>.+?)\s+"
-            r"(?P<argument>to the right of|right of|to the left of|left of|in front of|behind"
-            r"|on top of|onto|on|near|next to|beside)\s+(?P<landmark>.+)",
-        ),
-        (
-            "put",
-            r"(?:put|place|add|set)\s+(?:a|an|another|one more)?\s*(?P<name>[a-z]+)"
-            r"(?:\s+(?P<argument>to the right of|right of|to the left of|left of|in front of"
-            r"|behind|on top of|on|near|next to|beside)\s+(?P<landmark>.+))?",
-        ),
-        (
-            "move",
-            r"move\s+(?P<name>.+?)\s+(?P<argument>left|right|forward|back|backwards|closer|away"
-            r"|up|down)(?:\s+by\s+(?P<landmark>\d+)\s*cm)?",
-        ),
-        ("remove", r"(?:remove|take away|take off|delete)\s+(?P<name>.+?)(?: from the table)?"),
-        (
-            "describe",
-            r"(?:what do you see|what can you see|describe (?:the |this )?(?:table|scene)"
-            r"|what(?: is|'s) on the table|show me the table|look at the table)",
-        ),
-        (
-            "locate",
-            r"what(?: is|'s)\s+(?P<argument>left of|right of|in front of|behind|above|below|near"
-            r"|next to|under|on)\s+(?P<name>.+)",
-        ),
-        ("locate", r"where(?: is|'s| are)\s+(?P<name>.+)"),
-        ("undo", r"(?:undo(?: that| it| the last (?:thing|change|step))?|take (?:that|it) back)"),
-        ("yes", r"(?:yes|y|yeah|yep|sure|ok|okay|do it|please do|go ahead)"),
-        ("no", r"(?:no|n|nope|don't|do not|cancel|never mind|leave it)"),
-        (
-            "rename",
-            rf"rename\s+{_ARTICLE}(?P<name>.+?)\s+(?:to|as|into)\s+{_ARTICLE}(?P<argument>.+)",
-        ),
-        (
-            "similarity",
-            rf"how (?:alike|similar|related|close) are\s+{_ARTICLE}(?P<name>.+?)\s+and\s+"
-            rf"{_ARTICLE}(?P<argument>.+)",
-        ),
-        (
-            "similarity",
-            rf"how (?:is|are)\s+{_ARTICLE}(?P<name>.+?)\s+related to\s+{_ARTICLE}(?P<argument>.+)",
-        ),
-        (
-            "similarity",
-            rf"(?:is (?:this|it)|does (?:this|it) look like|how (?:similar|close|alike) is "
-            rf"(?:this|it) to|how much is (?:this|it) like|is (?:this|it) like)"
-            rf"\s+{_ARTICLE}{_NAME}",
-        ),
-        (
-            "missing",
-            rf"(?:what would make (?:this|it)|what (?:is|'s) missing for (?:this|it) to be|what "
-            rf"does (?:this|it) need to be|how (?:can|could|would) (?:this|it) become)\s+"
-            rf"{_ARTICLE}{_NAME}",
-        ),
-        (
-            "explain",
-            rf"why(?: not| isn't (?:this|it)| is (?:this|it) not| is (?:this|it))?"
-            rf"\s+{_ARTICLE}{_NAME}",
-        ),
-        ("explain", r"(?:why|how come|explain(?: that)?|why so|why is that)"),
-        ("forget", rf"forget(?: about)?\s+{_ARTICLE}{_NAME}"),
-        (
-            "teach",
-            rf"(?:this is|this's|it's|it is|that is|that's|call this|call it|name this"
-            rf"|learn this as|remember this as|this scene is)\s+{_ARTICLE}{_NAME}",
-        ),
+def understand(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) -> Request:
+    """The request an utterance most likely makes (`read` also gives the runner-up)."""
+    return read(text, names=names, things=things).request
+
+
+def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) -> Reading:
+    """How `text` reads against the learned scene `names` and the `things` on the table."""
+    thing_words = frozenset(t.casefold() for t in things) | COMMON_THINGS
+    known = name_index(tuple(names))
+    wording = words_of(text, language=language(), keep=thing_words | known.words)
+    if not wording.words:
+        return Reading(Request("unknown"))
+    scores = model().scores(placeholders(wording, known, thing_words))
+    likely = [intent for intent, _ in scores.ranked[:4]]
+    slot_readings = read_slots(wording, likely, language=language())
+    scores = _with_names_placed(scores, slot_readings, wording, known, thing_words)
+    ranked = _ranked(scores, slot_readings, names=tuple(names), things=thing_words)
+    best = _request(ranked[0], slot_readings, wording)
+    if not slot_readings and (short := _short_of(wording, likely)) is not None:
+        return Reading(Request(short, confidence=ASK_BELOW, corrected=best.corrected))
+    if scores.best[1] < UNKNOWN_BELOW or best.confidence < NOTHING_BELOW:
+        return Reading(replace(best, intent="unknown", confidence=0.0, closest=_closest(scores)))
+    best = _about_what_exists(best, names=known.folded, things=thing_words)
+    second = _request(ranked[1], slot_readings, wording) if len(ranked) > 1 else None
+    if second is not None and (
+        second.intent in ("unknown", "out_of_domain") or not complete(second)
+    ):
+        second = None  # only a reading that could be carried out is worth offering
+    if second is not None and not complete(best):
+        best, second = second, None  # "this is a cup beside the books": the one that can be done
+    return Reading(best, second)
+
+
+NAMING: frozenset[Intent] = frozenset({"teach"})
+
+
+def _with_names_placed(
+    scores: Scores,
+    slot_readings: dict[str, SlotReading],
+    wording: Wording,
+    known: Names,
+    things: frozenset[str],
+) -> Scores:
+    """Each naming intent scored again with the name its template found as a placeholder: a
+    new name ("this is a long shelf") is compared as the examples' names are, not by spelling."""
+    rescored = dict(scores.ranked)
+    for intent, reading in slot_readings.items():
+        if intent in NAMING and reading.slot_words:
+            text = placeholders(wording, known, things, names_at=reading.slot_words)
+            placed = model().scores(text).of(reading.form.intent)
+            rescored[reading.form.intent] = max(rescored[reading.form.intent], placed)
+    return Scores(tuple(sorted(rescored.items(), key=lambda item: -item[1])))
+
+
+def _names_known(reading: SlotReading, names: tuple[str, ...]) -> bool:
+    said = [str(reading.slots[s]) for s in ("name", "other") if s in reading.slots]
+    if not said:
+        return True
+    from rapidfuzz import fuzz, process  # noqa: PLC0415 - loaded with the first name said
+
+    return all(
+        process.extractOne(s, names, scorer=fuzz.WRatio, processor=str.casefold,
+                           score_cutoff=KNOWN_NAME_SCORE) is not None
+        for s in said
+    )  # fmt: skip
+
+
+def _things_named(reading: SlotReading, things: frozenset[str]) -> bool:
+    said = [str(reading.slots[s]) for s in ("object", "landmark") if s in reading.slots]
+    if not said or reading.slots.get("action") == "put":  # a new object may be anything
+        return True
+    return all(set(s.casefold().split()) & things for s in said)
+
+
+def complete(request: Request) -> bool:
+    """Whether the request has the slots its intent needs (a name to teach, ...)."""
+    needs = NEEDS.get(request.intent)
+    return needs is None or any(need <= request.slots().keys() for need in needs)
+
+
+def _ranked(
+    scores: Scores,
+    slot_readings: dict[str, SlotReading],
+    *,
+    names: tuple[str, ...],
+    things: frozenset[str],
+) -> list[tuple[Intent, float]]:
+    """Intents by evidence: the model's score, a matching template counting for its intent, a
+    reading about learned scenes or table objects counting less when it names none of them.
+
+    Confidence is the softmax share of the best reading, scaled down when even the best has
+    little evidence (below `EVIDENCE_FULL`): being the best of poor readings is not being sure.
+    """
+    combined = []
+    for intent, score in scores.ranked:
+        reading = slot_readings.get(intent)
+        bonus = TEMPLATE_BONUS * min(1.0, max(0.0, reading.fit + 1) / 3) if reading else 0.0
+        if reading is None and intent in NEEDS:
+            bonus = -0.1  # the intent would want slots no template could find
+        if reading is not None and intent in ABOUT_LEARNED and not _names_known(reading, names):
+            bonus -= ABOUT_LEARNED[intent]
+        if reading is not None and intent in ABOUT_OBJECTS and not _things_named(reading, things):
+            bonus -= UNKNOWN_THING_COST
+        combined.append((intent, score + bonus))
+    combined.sort(key=lambda item: -item[1])
+    top = combined[0][1]
+    weights = [math.exp((s - top) / TEMPERATURE) for _, s in combined]
+    total = sum(weights)
+    sure = min(1.0, max(0.0, (top - EVIDENCE_FLOOR) / (EVIDENCE_FULL - EVIDENCE_FLOOR)))
+    return [(intent, sure * w / total) for (intent, _), w in zip(combined, weights, strict=True)]
+
+
+def _request(
+    ranked: tuple[Intent, float], slot_readings: dict[str, SlotReading], wording: Wording
+) -> Request:
+    intent, confidence = ranked
+    reading = slot_readings.get(intent)
+    slots = dict(reading.slots) if reading else {}
+    complete = intent not in NEEDS or any(need <= slots.keys() for need in NEEDS[intent])
+    if not complete and _stopped_short(wording, intent):
+        complete = True  # "where is the": the handler asks for what is missing
+    return Request(
+        intent,
+        confidence=confidence if complete else min(confidence, ASK_BELOW - 0.01),
+        corrected=_corrected(wording, keep=reading.slot_words if reading else frozenset()),
+        **{k: v for k, v in slots.items() if k in _REQUEST_SLOTS},
     )
-)
-
-_NUMBER_WORDS = {"one": "1", "two": "2", "three": "3"}
 
 
-def normalise(text: str) -> str:
-    """Case-insensitive matching form: collapsed white space, no closing punctuation."""
-    return re.sub(r"\s+", " ", text).strip().rstrip(".!?").strip()
+def _short_of(wording: Wording, intents: Sequence[Intent]) -> Intent | None:
+    """The intent whose template the utterance is, all but its slot ("this is a", "forget
+    the"): the handler then asks for what is missing."""
+    return next((i for i in intents if i in NEEDS and _stopped_short(wording, i)), None)
+
+
+def _stopped_short(wording: Wording, intent: Intent) -> bool:
+    """Whether the utterance is one of the intent's templates with its slot still to say."""
+    longer = words_of(wording.typed + " " + THING, language=frozenset(), fix=False)
+    return intent in read_slots(longer, [intent], language=language())
+
+
+_REQUEST_SLOTS = frozenset(
+    {"name", "other", "new_name", "object", "relation", "landmark", "action", "scene_number",
+     "direction", "distance_cm", "missing"}
+)  # fmt: skip
+
+
+def _corrected(wording: Wording, *, keep: frozenset[int]) -> str | None:
+    """The utterance with the typos of its own words fixed, and names and object phrases (the
+    words at `keep`) exactly as typed: "thsi is a reading nook" is "this is a reading nook"."""
+    fixes = [w for k, w in enumerate(wording.words) if w.corrected and k not in keep]
+    if not fixes:
+        return None
+    text, shift = wording.typed, 0
+    for word in fixes:
+        start, end = word.start + shift, word.end + shift
+        text = text[:start] + word.text + text[end:]
+        shift += len(word.text) - (word.end - word.start)
+    return " ".join(text.split()).rstrip(".!?")
+
+
+def _about_what_exists(
+    request: Request, *, names: Mapping[str, str], things: frozenset[str]
+) -> Request:
+    """An action on a phrase that names a learned scene and no object is about the scene."""
+    folded = names
+    if request.intent == "edit" and request.action == "remove" and request.object:
+        phrase = request.object.casefold()
+        if phrase in folded and not set(phrase.split()) & things:
+            return Request(
+                "forget",
+                name=request.object,
+                confidence=min(request.confidence, CONFIRM_BELOW - 0.01),
+                corrected=request.corrected,
+            )
+    if request.intent == "forget" and request.name and request.name.casefold() not in folded:
+        words = set(request.name.casefold().split())
+        if words & things and not any(set(n.split()) & words - things for n in folded):
+            return Request(
+                "edit",
+                action="remove",
+                object=request.name,
+                confidence=request.confidence,
+                corrected=request.corrected,
+            )
+    return request
+
+
+def _closest(scores: Scores) -> str | None:
+    """The phrasing of the likeliest form, for "did you mean ...?"."""
+    intent = next((i for i, _ in scores.ranked if i not in ("out_of_domain", "unknown")), None)
+    form = next((f for f in forms() if f.intent == intent and f.say), None)
+    return form.say[0] if form else None
 
 
 def clean_name(raw: str) -> str:
     """A scene name as the person wrote it, without quotes or white space at its ends."""
-    return re.sub(r"\s+", " ", raw).strip().strip("\"'`\u201c\u201d\u2018\u2019").strip()
+    return " ".join(raw.split()).strip("\"'`\u201c\u201d\u2018\u2019").strip()
 
 
-_KEY_WORDS_TEXT = """
-    what does this look like is it scene recognise recognize know learned learnt list which
-    scenes show hierarchy help quit exit bye goodbye forget about rename into call name learn
-    remember undo that take back yes yeah why not how similar alike related close are and would
-    make missing need become explain the use switch load demo table one two three think can say
-    commands much see describe where left right front behind above below near put place add
-    move remove
-"""
-KEYWORDS = frozenset(_KEY_WORDS_TEXT.split())
-TYPO_SCORE = 0.75
-"""A word this close to a key word (1 - edits / length, a swap of two letters one edit) is it."""
-
-
-def understand(text: str) -> Request:
-    """The request an utterance makes; `unknown` when no pattern fits it, even with typos fixed."""
-    request = _matched(normalise(text))
-    if request.intent != "unknown":
-        return request
-    corrected = _with_key_words_fixed(normalise(text))
-    if corrected == normalise(text):
-        return request
-    fixed = _matched(corrected)
-    if fixed.intent == "unknown":
-        return request
-    original = normalise(text)
-    return replace(
-        fixed,
-        corrected=corrected,
-        name=_as_said(fixed.name, corrected, original),
-        other=_as_said(fixed.other, corrected, original),
-        new_name=_as_said(fixed.new_name, corrected, original),
-        object=_as_said(fixed.object, corrected, original),
-        landmark=_as_said(fixed.landmark, corrected, original),
-    )
-
-
-def _with_key_words_fixed(utterance: str) -> str:
-    """Each word that is a typo of a key word replaced by it (word for word, so names align)."""
-    from rapidfuzz import process  # noqa: PLC0415 - only for utterances not understood
-    from rapidfuzz.distance import OSA  # noqa: PLC0415
-
-    fixed = []
-    for word in utterance.split(" "):
-        bare = word.strip("?!.,'").casefold()
-        best = None
-        if len(bare) >= 3 and bare not in KEYWORDS:
-            best = process.extractOne(bare, KEYWORDS, scorer=OSA.normalized_similarity)
-        if best is not None and best[1] >= TYPO_SCORE:
-            fixed.append(word.casefold().replace(bare, best[0]))
-        else:
-            fixed.append(word)
-    return " ".join(fixed)
-
-
-def _as_said(part: str | None, corrected: str, original: str) -> str | None:
-    """A name found in the corrected utterance, in the words the person actually typed."""
-    if part is None:
-        return None
-    start = corrected.casefold().find(part.casefold())
-    if start < 0:
-        return part
-    first = corrected[:start].count(" ")
-    words = original.split(" ")[first : first + part.count(" ") + 1]
-    return clean_name(" ".join(words))
-
-
-def _matched(utterance: str) -> Request:
-    for intent, pattern in _PATTERNS:
-        match = pattern.fullmatch(utterance)
-        if match is not None:
-            return _request(intent, match.groupdict())
-    return Request("unknown")
-
-
-def _request(pattern: str, groups: dict[str, str | None]) -> Request:
-    """The request a pattern's groups make (the patterns' group names predate the slots)."""
-    name = clean_name(groups["name"] or "") if groups.get("name") else None
-    argument = clean_name(groups["argument"] or "") if groups.get("argument") else None
-    landmark = groups.get("landmark")
-    if pattern in _EDITS:
-        return _EDITS[pattern](name and strip_article(name), argument, landmark)
-    if pattern == "locate" and argument:
-        return Request(
-            "locate", relation=relation_named(argument), landmark=strip_article(name or "")
-        )
-    if pattern == "locate":
-        return Request("locate", object=strip_article(name or ""))
-    if pattern == "rename":
-        return Request("rename", name=name, new_name=argument)
-    if pattern == "similarity":
-        return Request("similarity", name=name, other=argument)
-    intent = next(i for i in INTENTS if i == pattern.replace("missing", "explain"))
-    return Request(intent, name=name, missing=pattern == "missing")
-
-
-def _show(_: str | None, argument: str | None, __: str | None) -> Request:
-    digits = (argument or "").lower().replace("s", "").strip()
-    return Request("edit", action="show", scene_number=int(_NUMBER_WORDS.get(digits, digits)))
-
-
-def _put(thing: str | None, argument: str | None, landmark: str | None) -> Request:
-    relation = relation_named(argument) if argument and landmark else None
-    place = strip_article(clean_name(landmark)) if landmark else None
-    return Request("edit", action="put", object=thing, relation=relation, landmark=place)
-
-
-def _move_to(thing: str | None, argument: str | None, landmark: str | None) -> Request:
-    relation = relation_named(argument or "")
-    place = strip_article(clean_name(landmark or ""))
-    return Request("edit", action="move", object=thing, relation=relation, landmark=place)
-
-
-def _move(thing: str | None, argument: str | None, landmark: str | None) -> Request:
-    direction = {"backwards": "back"}.get(argument or "", argument or "left")
-    distance_cm = float(landmark) if landmark else None
-    return Request(
-        "edit", action="move", object=thing, direction=direction, distance_cm=distance_cm
-    )
-
-
-def _remove(thing: str | None, _: str | None, __: str | None) -> Request:
-    return Request("edit", action="remove", object=thing)
-
-
-_EDITS: dict[str, Callable[[str | None, str | None, str | None], Request]] = {
-    "edit": _show,
-    "put": _put,
-    "move_to": _move_to,
-    "move": _move,
-    "remove": _remove,
-}
-
-
-def strip_article(text: str) -> str:
-    """`reading desk` from `this is a reading desk` or `the reading desk`."""
-    return re.sub(
-        r"^(?:it'?s|it is|that'?s|this is)?\s*(?:a|an|the)\s+", "", text.strip(), flags=re.I
-    )
+def bare_name(typed: str) -> str:
+    """The name in a bare answer to "what is it?": "it's a kitchen, I think" -> "kitchen"."""
+    words = clean_name(typed).rstrip(".!?").split(" ")
+    lead = ("it's", "its", "it", "is", "this", "that's", "that", "i", "think", "maybe", "a",
+            "an", "the", "my", "our", "call", "called", "it's")  # fmt: skip
+    while len(words) > 1 and words[0].casefold().strip(",") in lead:
+        words = words[1:]
+    return " ".join(words).strip(",")

@@ -40,16 +40,31 @@ RELATION_PHRASES: tuple[tuple[str, str], ...] = (
     ("right of", "right_of"),
     ("to the left of", "left_of"),
     ("to the right of", "right_of"),
+    ("on the left of", "left_of"),
+    ("on the right of", "right_of"),
     ("behind", "behind"),
+    ("in back of", "behind"),
+    ("at the back of", "behind"),
     ("above", "above"),
     ("over", "above"),
     ("on", "above"),
+    ("on top of", "above"),
+    ("onto", "above"),
+    ("atop", "above"),
     ("below", "below"),
     ("under", "below"),
+    ("underneath", "below"),
+    ("beneath", "below"),
     ("near", "near"),
     ("next to", "near"),
     ("beside", "near"),
+    ("besides", "near"),
+    ("by", "near"),
+    ("close to", "near"),
 )
+"""Spoken places -> relation words: one vocabulary for referring ("the book left of the cup")
+and for what people ask and tell ("what is under the plate?", "put a cup on the book")."""
+
 CLOSE_DEGREES = 0.1
 """Two candidates closer than this are both named, and the robot asks."""
 _ROUNDING = 1e-9  # 1.0 - 0.9 is 0.0999...98 in floating point: .1 apart is not "closer than .1"
@@ -116,8 +131,7 @@ def placement(world: GroundedScene, object_id: str) -> list[RelationDegree]:
 def relation_named(words: str) -> str:
     """The relation word for a spoken place ("to the left of" -> left_of, "on top of" and
     "onto" -> above); near for words that name none."""
-    spoken = words.casefold().replace("on top of", "on").replace("onto", "on")
-    return dict(RELATION_PHRASES).get(spoken, "near")
+    return dict(RELATION_PHRASES).get(" ".join(words.casefold().split()), "near")
 
 
 def split_relation(phrase: str) -> tuple[str, str, str] | None:

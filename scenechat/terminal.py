@@ -16,38 +16,11 @@ from prompt_toolkit.completion import CompleteEvent, Completer, Completion
 from prompt_toolkit.document import Document
 from prompt_toolkit.history import FileHistory, InMemoryHistory
 
-PHRASES = (
-    "this is a ",
-    "call this a ",
-    "what does this look like?",
-    "what is this?",
-    "is this a ",
-    "how similar is this to a ",
-    "how alike are ",
-    "why?",
-    "why not a ",
-    "what would make this a ",
-    "what do you know?",
-    "forget ",
-    "rename ",
-    "undo",
-    "show scene ",
-    "help",
-    "quit",
-)
-TABLE_PHRASES = (
-    "what do you see?",
-    "where is the ",
-    "what is left of the ",
-    "what is right of the ",
-    "what is near the ",
-    "what is behind the ",
-    "what is in front of the ",
-    "put a ",
-    "move the ",
-    "remove the ",
-)
-"""Phrases about the table: what follows them is an object (an id or a type word)."""
+from scenechat.dialogue.language import completions
+
+PHRASES, TABLE_PHRASES = completions()
+"""From the one description of the language: phrases after which scene names complete, and
+phrases about the table, after which the objects on it (ids and type words) complete."""
 
 
 class SceneCompleter(Completer):

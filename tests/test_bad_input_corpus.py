@@ -298,7 +298,7 @@ UTTERANCES = [
         "forget the kitchen",
         "I don't know a scene called 'kitchen'",
     ),
-    Case("gibberish", "utterance", "\x1b[31mhello\x1b[0m", "I did not understand"),
+    Case("gibberish", "utterance", "\x1b[31mqwzx vbnm\x1b[0m", "I did not understand"),
 ]
 
 CLI = [

@@ -32,7 +32,7 @@ def manager() -> DialogueManager:
         ("help", "help", None),
         ("quit", "quit", None),
         ("show scene 3", "edit", None),
-        ("make me a sandwich", "unknown", None),
+        ("make me a sandwich", "out_of_domain", None),
     ],
 )
 def test_utterances_are_understood(utterance: str, intent: str, name: str | None) -> None:
@@ -318,9 +318,10 @@ def test_a_script_fails_on_an_internal_error_without_an_expectation(
 
 def test_turns_say_how_they_were_understood(manager: DialogueManager) -> None:
     turn = manager.handle("rename the reading desk to study")
-    assert turn.understood == {
+    assert turn.understood is not None
+    assert turn.understood["confidence"] > 0.9
+    assert {k: v for k, v in turn.understood.items() if k != "confidence"} == {
         "intent": "rename",
-        "confidence": 1.0,
         "name": "reading desk",
         "new_name": "study",
     }

@@ -1,0 +1,169 @@
+"""Understanding, measured on held-out utterances nobody tuned the language to.
+
+The corpus (tests/data/understanding/) was written by someone who never saw language.toml:
+`dev.jsonl` may be read while working on the language, `test.jsonl` is scored only. Each line
+has the text, the expected intent and the expected slots (tests/data/understanding/README.md).
+
+Scored: intent accuracy (an out-of-domain line counts as right when it is refused: read as
+`out_of_domain` or `unknown`), slot exact-match (over lines whose intent is right; slot values
+compared case-insensitively, numbers as numbers), out-of-domain lines acted on (read as an
+intent of the domain with a confidence at which the robot would act without asking), the
+confusion pairs, and the time per utterance against 1,000 learned scene names.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from bench.timing import percentile, print_table
+from scenechat.dialogue.understanding import ASK_BELOW, read
+from scenechat.grounding import DEFAULT_SYNONYMS
+
+CORPUS = Path(__file__).resolve().parent.parent / "tests" / "data" / "understanding"
+TABLE_THINGS = ("b", "c", "d", "c2", "book", "books", "cup", "cups", *DEFAULT_SYNONYMS)
+"""The demo table's ids and type words: what the corpus's objects are read against."""
+REFUSED = frozenset({"out_of_domain", "unknown"})
+DEV2_SCENES = [
+    "reading desk", "breakfast table", "study corner", "tea corner", "office desk",
+    "picnic table", "library", "cafe", "workbench", "dinner table", "art corner", "night stand",
+]  # fmt: skip
+"""dev2.jsonl (a second development set, written apart from the first) assumes these."""
+
+
+@dataclass
+class Evaluation:
+    lines: int = 0
+    intents_right: int = 0
+    slots_right: int = 0
+    out_of_domain: int = 0
+    acted_on: int = 0
+    asked: int = 0
+    confusions: Counter[tuple[str, str]] = field(default_factory=Counter)
+    slot_misses: list[dict[str, Any]] = field(default_factory=list)
+    times_ms: list[float] = field(default_factory=list)
+
+    @property
+    def intent_accuracy(self) -> float:
+        return self.intents_right / self.lines
+
+    @property
+    def slot_exact_match(self) -> float:
+        return self.slots_right / max(1, self.intents_right)
+
+    @property
+    def acted_on_rate(self) -> float:
+        return self.acted_on / max(1, self.out_of_domain)
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "lines": self.lines,
+            "intent_accuracy": self.intent_accuracy,
+            "slot_exact_match": self.slot_exact_match,
+            "out_of_domain_lines": self.out_of_domain,
+            "out_of_domain_acted_on": self.acted_on_rate,
+            "asked_rate": self.asked / self.lines,
+            "confusions": [
+                {"expected": e, "read": r, "count": n}
+                for (e, r), n in self.confusions.most_common()
+            ],
+            "p50_ms": percentile(self.times_ms, 0.5),
+            "p95_ms": percentile(self.times_ms, 0.95),
+        }
+
+
+def corpus(name: str) -> list[dict[str, Any]]:
+    lines = (CORPUS / f"{name}.jsonl").read_text(encoding="utf-8").splitlines()
+    return [json.loads(line) for line in lines if line.strip()]
+
+
+def known_names(count: int = 0) -> list[str]:
+    """The corpus's learned scenes, padded with made-up ones to `count` names."""
+    names: list[str] = json.loads((CORPUS / "known_scenes.json").read_text(encoding="utf-8"))
+    return names + [f"scene {k} of {word}" for k, word in _padding(count - len(names))]
+
+
+def _padding(count: int) -> list[tuple[int, str]]:
+    words = ("oak", "maple", "birch", "cedar", "pine", "elm", "ash", "yew")
+    return [(k, words[k % len(words)]) for k in range(max(0, count))]
+
+
+def evaluate(lines: list[dict[str, Any]], *, names: list[str]) -> Evaluation:
+    result = Evaluation()
+    read("warm up", names=names, things=TABLE_THINGS)
+    for line in lines:
+        started = time.perf_counter()
+        request = read(line["text"], names=names, things=TABLE_THINGS).request
+        result.times_ms.append((time.perf_counter() - started) * 1000.0)
+        result.lines += 1
+        expected = line["intent"]
+        if expected == "out_of_domain":
+            result.out_of_domain += 1
+            acted = request.intent not in REFUSED and request.confidence >= ASK_BELOW
+            result.acted_on += acted
+        result.asked += request.intent not in REFUSED and request.confidence < ASK_BELOW
+        right = request.intent == expected or (
+            expected == "out_of_domain" and request.intent in REFUSED
+        )
+        if not right:
+            result.confusions[(expected, request.intent)] += 1
+            continue
+        result.intents_right += 1
+        if expected == "out_of_domain" or _same_slots(line["slots"], request.slots()):
+            result.slots_right += 1
+        else:
+            result.slot_misses.append(
+                {"text": line["text"], "expected": line["slots"], "read": request.slots()}
+            )
+    return result
+
+
+def _same_slots(expected: dict[str, Any], read_slots: dict[str, Any]) -> bool:
+    return {k: _value(v) for k, v in expected.items()} == {
+        k: _value(v) for k, v in read_slots.items()
+    }
+
+
+def _value(value: Any) -> Any:
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, int | float):
+        return float(value)
+    return " ".join(str(value).casefold().split())
+
+
+def run(*, show_misses: bool = False) -> dict[str, Any]:
+    """The held-out figures (and the dev set's, whose misses may be looked at)."""
+    report: dict[str, Any] = {}
+    for name in ("dev", "dev2", "test"):
+        names = known_names(1000) if name != "dev2" else DEV2_SCENES + known_names(1000)[18:]
+        evaluation = evaluate(corpus(name), names=names)
+        report[name] = evaluation.summary()
+        if show_misses and name in ("dev", "dev2"):
+            for miss in evaluation.slot_misses:
+                print("  slots:", miss)
+            for (e, r), n in evaluation.confusions.most_common():
+                print(f"  intent: expected {e}, read {r}: {n}")
+    print_table(
+        "Understanding, 1,000 learned scene names (test: held out, scored only)",
+        ["corpus", "lines", "intent", "slots", "OOD acted on", "asked", "p50 ms", "p95 ms"],
+        [
+            [name, r["lines"], r["intent_accuracy"], r["slot_exact_match"],
+             r["out_of_domain_acted_on"], r["asked_rate"], r["p50_ms"], r["p95_ms"]]
+            for name, r in report.items()
+        ],
+    )  # fmt: skip
+    top = report["test"]["confusions"][:8]
+    pairs = ", ".join(f"{c['expected']}->{c['read']}: {c['count']}" for c in top)
+    print("  test confusions (expected -> read: count):", pairs or "none")
+    return report
+
+
+if __name__ == "__main__":
+    import sys
+
+    run(show_misses="--misses" in sys.argv)

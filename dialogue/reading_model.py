@@ -1,0 +1,215 @@
+"""What the reader compares with: the intent model, the language's words, placeholders.
+
+Built from language.toml once per process (a few tens of milliseconds, `warm_up` does it on
+a background thread at start). Learned scene names, object words and numbers become
+placeholders on both sides, so "delete the breakfast table" (a scene the robot knows) and
+"delete the red mug" (an object) look like what they are, whatever the names.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections import Counter
+from dataclasses import dataclass
+from functools import cache, lru_cache
+
+from scenechat.dialogue.intent_model import IntentModel
+from scenechat.dialogue.language import FREE_SLOTS, Example, forms
+from scenechat.dialogue.slot_reading import ARTICLES, DIRECTIONS, NUMBERS
+from scenechat.dialogue.wording import Wording, words_of
+from scenechat.grounding.referring import RELATION_PHRASES
+
+SCENE, THING, NUMBER = "xscene", "xthing", "xnumber"
+COMMON_THINGS = frozenset(
+    [
+        "book",
+        "books",
+        "cup",
+        "cups",
+        "mug",
+        "mugs",
+        "glass",
+        "glasses",
+        "plate",
+        "plates",
+        "bowl",
+        "bowls",
+        "laptop",
+        "laptops",
+        "pen",
+        "pens",
+        "bottle",
+        "bottles",
+        "phone",
+        "phones",
+        "box",
+        "boxes",
+        "lamp",
+        "lamps",
+        "vase",
+        "vases",
+        "notebook",
+        "notebooks",
+        "novel",
+        "spoon",
+        "fork",
+        "knife",
+        "apple",
+        "banana",
+        "keyboard",
+        "mouse",
+    ]
+)
+"""Object words the examples use, so "the red mug" trains like what people say of objects."""
+
+
+@dataclass(frozen=True, slots=True)
+class Names:
+    by_first: dict[str, tuple[tuple[str, ...], ...]]
+    words: frozenset[str]
+    folded: dict[str, str]
+
+
+@lru_cache(maxsize=4)
+def name_index(names: tuple[str, ...]) -> Names:
+    """Learned names as word sequences, by their first word, longest first."""
+    index: dict[str, list[tuple[str, ...]]] = {}
+    for name in names:
+        words = tuple(w.text for w in words_of(name, language=frozenset(), fix=False).words)
+        if words:
+            index.setdefault(words[0], []).append(words)
+    return Names(
+        {k: tuple(sorted(v, key=len, reverse=True)) for k, v in index.items()},
+        frozenset(w for seqs in index.values() for seq in seqs for w in seq),
+        {name.casefold(): name for name in names},
+    )
+
+
+def placeholders(
+    wording: Wording,
+    known: Names,
+    things: frozenset[str],
+    *,
+    names_at: frozenset[int] = frozenset(),
+) -> str:
+    """The plain words with learned names, object words and numbers as placeholders; the words
+    at `names_at` (a name a template found, maybe new) as one name placeholder."""
+    words = [w.text for w in wording.words]
+    out, i = [], 0
+    while i < len(words):
+        if i in names_at:
+            out.append(SCENE)
+            while i in names_at:
+                i += 1
+            continue
+        match = next(
+            (s for s in known.by_first.get(words[i], ()) if tuple(words[i : i + len(s)]) == s),
+            None,
+        )
+        if match is not None:
+            out.append(SCENE)
+            i += len(match)
+            continue
+        word = words[i]
+        thing = word in things and word not in NOT_THINGS
+        out.append(NUMBER if _is_number(word) else THING if thing else word)
+        i += 1
+    return " ".join(out)
+
+
+NOT_THINGS = ARTICLES | frozenset(
+    [
+        "i",
+        "it",
+        "is",
+        "on",
+        "in",
+        "to",
+        "of",
+        "by",
+        "at",
+        "me",
+        "my",
+        "us",
+        "we",
+        "as",
+        "or",
+        "and",
+        "be",
+        "so",
+        "do",
+        "no",
+        "ok",
+    ]
+)
+"""Words never taken for an object, whatever an object is called: "put a cup on A" has an
+object called "A", yet "a" is still an article."""
+
+
+def _is_number(word: str) -> bool:
+    return word.replace(".", "", 1).isdigit()
+
+
+def _training_texts(example: Example) -> list[str]:
+    """An example as the model sees it: as written, and with its names as placeholders."""
+    plain = words_of(example.text, language=frozenset(), fix=False)
+    raw = " ".join(
+        NUMBER if _is_number(w.text) else THING if w.text in COMMON_THINGS else w.text
+        for w in plain.words
+    )
+    marked = example.marked
+    for slot, value in example.slots:
+        if slot in FREE_SLOTS - {"object", "landmark"}:
+            marked = marked.replace(f"[{value}]({slot})", SCENE, 1)
+        elif slot in ("object", "landmark") and len(value.split()) == 1:
+            marked = marked.replace(f"[{value}]({slot})", THING, 1)
+    delexical = words_of(_unmarked(marked), language=frozenset(), fix=False)
+    placed = " ".join(
+        NUMBER if _is_number(w.text) else THING if w.text in COMMON_THINGS else w.text
+        for w in delexical.words
+    )
+    return [raw] if placed == raw else [raw, placed]
+
+
+def _unmarked(marked: str) -> str:
+    from scenechat.dialogue.language import example  # noqa: PLC0415 - the one parser of marks
+
+    return example(marked).text
+
+
+@cache
+def model() -> IntentModel:
+    pairs = [
+        (text, form.intent)
+        for form in forms()
+        for ex in form.examples
+        for text in _training_texts(ex)
+    ]
+    return IntentModel([t for t, _ in pairs], [i for _, i in pairs])
+
+
+@cache
+def language() -> frozenset[str]:
+    """The words of the language, what typos are fixed to: every word outside the slots of at
+    least two examples (so a typo written into one example is not taken for a word), and the
+    places, directions and numbers slots are read in."""
+    counts: Counter[str] = Counter()
+    for form in forms():
+        if form.intent == "out_of_domain":
+            continue  # not the language's words: "how much is a desk" must not fix "dsk"
+        for ex in form.examples:
+            outside = ex.marked
+            for slot, value in ex.slots:
+                outside = outside.replace(f"[{value}]({slot})", " ")
+            counts.update(w.text for w in words_of(outside, language=frozenset(), fix=False).words)
+    words = {w for w, n in counts.items() if n >= 2}
+    vocabulary = " ".join([*(p for p, _ in RELATION_PHRASES), *DIRECTIONS, *NUMBERS])
+    words.update(vocabulary.split())
+    return frozenset(w for w in words if w.isalpha() and w not in (SCENE, THING)) | ARTICLES
+
+
+def warm_up() -> threading.Thread:
+    """Build the model on a background thread, so the first utterance need not wait for it."""
+    worker = threading.Thread(target=lambda: (model(), language()), daemon=True)
+    worker.start()
+    return worker

@@ -1,0 +1,294 @@
+"""Reading slots: the language's examples, slots cut out, matched against an utterance.
+
+"forget the [cafe](name)" becomes the template `forget (the) {name}`: articles optional,
+anything before it allowed ("ok robot, could you forget the cafe"). The template that matches
+with the most of its own words wins; free slots (names, object phrases) are then cut from the
+typed text, without the articles and fillers at their ends, and the others (places,
+directions, numbers) are read as their vocabulary's values.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
+
+from scenechat.dialogue.language import FREE_SLOTS, Form, forms
+from scenechat.dialogue.wording import Wording, words_of
+from scenechat.grounding.referring import RELATION_PHRASES
+
+ARTICLES = frozenset({"a", "an", "the", "my", "our", "your"})
+"""Words a template takes any of in their place ("this is a desk", "this is the desk")."""
+DEMONSTRATIVES = frozenset({"this", "that", "these", "those"})
+"""Never the first word of a name or object phrase, but words of their own in a template:
+"this is a desk" is not "is a desk"."""
+EDGE_FILLERS = frozenset(
+    {"please", "thanks", "now", "again", "then", "robot", "ok", "so", "just", "one", "ones"}
+)
+"""Words that are never the first or last word of a name or an object phrase."""
+SWALLOWED_COST = 0.75
+"""What a word of the language inside a name or object phrase costs a template's fit."""
+TRAILING_PHRASES = (
+    ("for", "me"),
+    ("from", "memory"),
+    ("from", "your", "memory"),
+    ("thank", "you"),
+    ("scene",),
+    ("from", "the", "table"),
+    ("off", "the", "table"),
+    ("any", "more"),
+    ("anymore",),
+    ("to", "you"),
+    ("for", "you"),
+    ("entirely",),
+    ("thing",),
+)
+DIRECTIONS: Mapping[str, str] = {
+    "left": "left",
+    "to the left": "left",
+    "right": "right",
+    "to the right": "right",
+    "forward": "forward",
+    "ahead": "forward",
+    "away": "forward",
+    "further away": "forward",
+    "farther away": "forward",
+    "away from me": "forward",
+    "back": "back",
+    "backwards": "back",
+    "closer": "back",
+    "towards me": "back",
+    "nearer": "back",
+    "up": "up",
+    "down": "down",
+}
+NUMBERS: Mapping[str, float] = {
+    "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+    "nine": 9, "ten": 10, "fifteen": 15, "twenty": 20, "thirty": 30, "forty": 40,
+    "fifty": 50, "first": 1, "second": 2, "third": 3, "a": 1, "an": 1,
+}  # fmt: skip
+
+
+def _alternatives(phrases: Sequence[str]) -> str:
+    return "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
+
+
+_NUMBER = r"\d+(?:\.\d+)?|" + _alternatives(list(NUMBERS))
+_SLOT_PATTERNS: Mapping[str, str] = {
+    "relation": _alternatives([p for p, _ in RELATION_PHRASES]),
+    "direction": _alternatives(list(DIRECTIONS)),
+    "scene_number": r"s?[123]|one|two|three|first|second|third",
+    "distance_cm": _NUMBER,
+    "distance_m": _NUMBER,
+}
+
+
+@dataclass(frozen=True, slots=True)
+class Template:
+    form: Form
+    pattern: re.Pattern[str]
+    literal_words: int
+    needs: frozenset[str]
+    """Its own words: a template is tried only on an utterance that has them all."""
+
+
+@dataclass(frozen=True, slots=True)
+class SlotReading:
+    """What a template read: the form, its slots, and how much of the utterance it explained."""
+
+    form: Form
+    slots: Mapping[str, Any]
+    literal_words: int
+    fit: float
+    """Its own words, less the language's words its free slots swallowed: the best fit wins."""
+    slot_words: frozenset[int] = frozenset()
+    """The utterance's words (by index) inside names and object phrases: never corrected."""
+
+
+INDEFINITE = ("a", "an", "another", "some", "one more")
+DEFINITE = ("the", "my", "our", "your", "this", "that", "these", "those")
+_ANY_ARTICLE = r"(?:(?:a|an|the|my|our|your) )?"
+_NO_ARTICLE = "(?!(?:" + "|".join((*INDEFINITE, *DEFINITE)) + ") )"
+STRICT_ARTICLES = frozenset({"edit"})
+"""Intents whose articles mean something: "put a cup on B" adds one, "put the cup on B"
+moves the one there. Elsewhere any article stands for any other."""
+
+
+def _article(word: str, *, strict: bool) -> str:
+    if not strict:
+        return _ANY_ARTICLE
+    kind = INDEFINITE if word in INDEFINITE else DEFINITE
+    return "(?:" + "|".join(re.escape(a) for a in kind) + ") "
+
+
+def _template(form: Form, marked: str) -> Template | None:
+    strict = form.intent in STRICT_ARTICLES
+    pieces: list[str] = [r"(?:.+? )?"]  # anything before: greetings, "could you", ...
+    literal = 0
+    needs: set[str] = set()
+    seen: set[str] = set()
+    for chunk in re.split(r"(\[[^\]]+\]\([a-z_]+\))", marked):
+        slot = re.fullmatch(r"\[[^\]]+\]\((?P<slot>[a-z_]+)\)", chunk)
+        if slot is not None:
+            name = slot["slot"]
+            if name in seen:
+                return None
+            seen.add(name)
+            body = _SLOT_PATTERNS.get(name, r".+?")
+            guard = _NO_ARTICLE if strict and name in FREE_SLOTS else ""
+            pieces.append(rf"{guard}(?P<{name}>{body}) ")
+            continue
+        for word in words_of(chunk, language=frozenset(), fix=False).words:
+            if (
+                word.text in ARTICLES
+                or word.text in INDEFINITE
+                or (strict and word.text in DEMONSTRATIVES)
+            ):
+                pieces.append(_article(word.text, strict=strict))
+            elif word.text != "please":
+                pieces.append(re.escape(word.text) + " ")
+                literal += 1
+                needs.add(word.text)
+    return Template(form, re.compile("".join(pieces)), literal, frozenset(needs))
+
+
+@cache
+def templates() -> dict[str, tuple[Template, ...]]:
+    """Every intent's templates, the most specific first, each pattern once."""
+    found: dict[str, Template] = {}
+    for form in forms():
+        for example in form.examples:
+            made = _template(form, example.marked)
+            if made is not None:
+                found.setdefault(f"{form.id}:{made.pattern.pattern}", made)
+    by_intent: dict[str, list[Template]] = {}
+    for made in sorted(found.values(), key=lambda t: -t.literal_words):
+        by_intent.setdefault(made.form.intent, []).append(made)
+    return {intent: tuple(made) for intent, made in by_intent.items()}
+
+
+def read_slots(
+    wording: Wording, intents: Sequence[str], *, language: frozenset[str]
+) -> dict[str, SlotReading]:
+    """For each of `intents`, the best template reading of the utterance (if any matched):
+    the one with most of its own words, less the `language` words its free slots took."""
+    kept = [i for i, w in enumerate(wording.words) if w.text != "please"]
+    text = " ".join(wording.words[i].text for i in kept) + " "
+    starts = _word_starts(text)
+    present = frozenset(text.split())
+    best: dict[str, SlotReading] = {}
+    for intent in intents:
+        reading = _best_reading(
+            wording,
+            templates().get(intent, ()),
+            text,
+            starts,
+            kept,
+            present=present,
+            language=language,
+        )
+        if reading is not None:
+            best[intent] = reading
+    return best
+
+
+def _best_reading(
+    wording: Wording,
+    candidates: Sequence[Template],
+    text: str,
+    starts: list[int],
+    kept: list[int],
+    *,
+    present: frozenset[str],
+    language: frozenset[str],
+) -> SlotReading | None:
+    best: SlotReading | None = None
+    for template in candidates:
+        if best is not None and best.fit >= template.literal_words:
+            break  # most specific first: no later template can fit better
+        if not template.needs <= present:
+            continue
+        match = template.pattern.fullmatch(text)
+        if match is None:
+            continue
+        slots = _slots(wording, match, starts, kept)
+        if slots is None:
+            continue
+        inside = frozenset(
+            kept[k]
+            for name, value in match.groupdict().items()
+            if value is not None and name in FREE_SLOTS
+            for k in range(starts.index(match.start(name)), starts.index(match.start(name))
+                           + value.count(" ") + 1)
+        )  # fmt: skip
+        groups = match.groupdict()
+        swallowed = sum(
+            word in language and word not in ARTICLES
+            for name in FREE_SLOTS & groups.keys()
+            for word in (groups[name] or "").split()
+        )
+        fit = template.literal_words - SWALLOWED_COST * swallowed
+        if best is None or fit > best.fit:
+            fixed = template.form.fixed
+            best = SlotReading(
+                template.form, {**fixed, **slots}, template.literal_words, fit, inside
+            )
+    return best
+
+
+def _word_starts(text: str) -> list[int]:
+    return [m.start() for m in re.finditer(r"\S+", text)]
+
+
+def _slots(
+    wording: Wording, match: re.Match[str], starts: list[int], kept: list[int]
+) -> dict[str, Any] | None:
+    slots: dict[str, Any] = {}
+    for name, value in match.groupdict().items():
+        if value is None:
+            continue
+        if name in FREE_SLOTS:
+            first = starts.index(match.start(name))
+            last = first + value.count(" ")
+            cut = _trimmed(wording, kept[first : last + 1])
+            if cut is None:
+                return None
+            slots[name] = cut
+        else:
+            slots.update(_word_slot(name, value))
+    return slots
+
+
+def _trimmed(wording: Wording, indices: list[int]) -> str | None:
+    """The typed words at `indices`, without articles and fillers at either end."""
+    words = [wording.words[i].text for i in indices]
+    while words and (words[0] in ARTICLES | DEMONSTRATIVES or words[0] in EDGE_FILLERS):
+        words, indices = words[1:], indices[1:]
+    trimmed = True
+    while words and trimmed:
+        trimmed = False
+        if words[-1] in EDGE_FILLERS:
+            words, indices, trimmed = words[:-1], indices[:-1], True
+        for tail in TRAILING_PHRASES:
+            if len(words) > len(tail) and tuple(words[-len(tail) :]) == tail:
+                words, indices, trimmed = words[: -len(tail)], indices[: -len(tail)], True
+    if not indices:
+        return None
+    typed = wording.span(indices[0], indices[-1])
+    return typed.strip(" \"'`\u201c\u201d\u2018\u2019?!.,;:")
+
+
+def _word_slot(name: str, value: str) -> dict[str, Any]:
+    if name == "relation":
+        return {"relation": dict(RELATION_PHRASES)[value]}
+    if name == "direction":
+        return {"direction": DIRECTIONS[value]}
+    number = float(value) if value[0].isdigit() else NUMBERS.get(value, 1.0)
+    if name == "scene_number":
+        digits = value.lstrip("s")
+        return {"scene_number": int(digits) if digits.isdigit() else int(NUMBERS[value])}
+    if name == "distance_m":
+        return {"distance_cm": number * 100.0}
+    return {"distance_cm": number}

@@ -1,0 +1,191 @@
+"""From what a person typed to the words the reader compares, without losing what they typed.
+
+People write "What's left of the Book??", "thsi is a reading nook", "could you please forget
+the cafe". The reader compares a plain form: lower case, contractions spelt out, American
+spellings made British, typos in the language's own words fixed. Every plain word remembers
+the span of the typed text it came from, so a slot (a scene name, an object phrase) is always
+cut from what the person typed: correcting "thsi" to "this" never turns "nook" into "look".
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+
+_TOKEN = re.compile(r"[^\W_]+(?:['\u2019.-][^\W_]+)*", re.UNICODE)
+
+CONTRACTIONS: Mapping[str, str] = {
+    "what's": "what is",
+    "whats": "what is",
+    "where's": "where is",
+    "wheres": "where is",
+    "who's": "who is",
+    "how's": "how is",
+    "it's": "it is",
+    "its": "it is",
+    "that's": "that is",
+    "thats": "that is",
+    "this's": "this is",
+    "there's": "there is",
+    "here's": "here is",
+    "let's": "let us",
+    "lets": "let us",
+    "don't": "do not",
+    "dont": "do not",
+    "doesn't": "does not",
+    "doesnt": "does not",
+    "didn't": "did not",
+    "isn't": "is not",
+    "isnt": "is not",
+    "aren't": "are not",
+    "wasn't": "was not",
+    "can't": "can not",
+    "cant": "can not",
+    "cannot": "can not",
+    "won't": "will not",
+    "wouldn't": "would not",
+    "shouldn't": "should not",
+    "i'm": "i am",
+    "im": "i am",
+    "i'd": "i would",
+    "i've": "i have",
+    "i'll": "i will",
+    "you're": "you are",
+    "you've": "you have",
+    "we're": "we are",
+    "they're": "they are",
+    "what're": "what are",
+    "where're": "where are",
+    "wanna": "want to",
+    "gonna": "going to",
+    "gimme": "give me",
+    "pls": "please",
+    "plz": "please",
+    "u": "you",
+    "ur": "your",
+    "thx": "thanks",
+}
+"""Typed forms -> their words; only whole typed words are expanded."""
+
+SPELLINGS: Mapping[str, str] = {
+    "recognize": "recognise",
+    "recognizes": "recognises",
+    "recognized": "recognised",
+    "recognizing": "recognising",
+    "recognition": "recognition",
+    "center": "centre",
+    "centers": "centres",
+    "color": "colour",
+    "colors": "colours",
+    "meter": "m",
+    "meters": "m",
+    "metre": "m",
+    "metres": "m",
+    "centimeter": "cm",
+    "centimeters": "cm",
+    "centimetre": "cm",
+    "centimetres": "cm",
+    "cms": "cm",
+    "behavior": "behaviour",
+    "analyze": "analyse",
+    "memorize": "memorise",
+    "memorise": "memorise",
+    "favorite": "favourite",
+    "learnt": "learned",
+    "toward": "towards",
+    "backward": "backwards",
+    "forwards": "forward",
+    "okay": "ok",
+    "alright": "all right",
+    "goodbye": "good bye",
+}
+"""One spelling for each word the language knows in two (the reader's is British); units
+by their symbols."""
+
+SHORT_WORD = 4
+"""Words this long or shorter are corrected only for a slip (see `_slip`)."""
+TYPO_SCORE = 0.75
+"""A word this close to a word of the language (1 - edits / length, a swap of two letters one
+edit) is taken as that word."""
+
+
+@dataclass(frozen=True, slots=True)
+class Word:
+    """One plain word and where it came from in the typed text."""
+
+    text: str
+    start: int
+    end: int
+    typed: str
+    """The typed word it came from (several plain words share one typed contraction)."""
+
+    @property
+    def corrected(self) -> bool:
+        return self.text != self.typed.casefold() and " " not in self.typed
+
+
+@dataclass(frozen=True, slots=True)
+class Wording:
+    """An utterance as typed and as the reader compares it."""
+
+    typed: str
+    words: tuple[Word, ...]
+
+    @property
+    def plain(self) -> str:
+        return " ".join(w.text for w in self.words)
+
+    def span(self, first: int, last: int) -> str:
+        """The typed text of plain words first..last (inclusive), as the person typed it."""
+        return self.typed[self.words[first].start : self.words[last].end]
+
+    def corrections(self) -> tuple[tuple[str, str], ...]:
+        """(typed, read as) for every word whose typo was fixed."""
+        return tuple((w.typed, w.text) for w in self.words if w.corrected)
+
+
+def words_of(
+    typed: str, *, language: frozenset[str], keep: Iterable[str] = (), fix: bool = True
+) -> Wording:
+    """The plain words of `typed`: each typed word lowered, spelt out, typo-fixed against the
+    words of the `language` (never a word in `keep`: names and objects people use)."""
+    kept = set(keep) | language
+    words: list[Word] = []
+    for match in _TOKEN.finditer(typed.replace("\u2019", "'")):
+        raw = match.group().casefold()
+        bare = raw.strip("'.-")
+        spelt = CONTRACTIONS.get(bare, bare)
+        for part in spelt.split(" "):
+            word = SPELLINGS.get(part, part)
+            if fix and " " not in spelt and word not in kept:
+                word = _fixed(word, language)
+            words.extend(
+                Word(piece, match.start(), match.end(), match.group()) for piece in word.split(" ")
+            )
+    return Wording(typed, tuple(words))
+
+
+def _fixed(word: str, language: frozenset[str]) -> str:
+    """`word`, or the word of the language it is a typo of."""
+    if len(word) < 3 or word.isdigit() or not word.isalpha():
+        return word
+    from rapidfuzz import process  # noqa: PLC0415 - loaded with the first unknown word
+    from rapidfuzz.distance import OSA  # noqa: PLC0415
+
+    for candidate, _, _ in process.extract(
+        word, language, scorer=OSA.normalized_similarity, score_cutoff=TYPO_SCORE, limit=3
+    ):
+        if len(word) > SHORT_WORD or _slip(word, candidate):
+            return str(candidate)
+    return word
+
+
+def _slip(word: str, candidate: str) -> bool:
+    """A short word is corrected only for a slip of the fingers, not a different word: two
+    letters swapped ("thsi", "teh") or one left out ("ths"); "left" is never "lift"."""
+    if sorted(word) == sorted(candidate):
+        return True
+    return len(candidate) == len(word) + 1 and any(
+        candidate[:i] + candidate[i + 1 :] == word for i in range(len(candidate))
+    )

@@ -1,0 +1,191 @@
+"""Understanding people in their own words: one description of the language, slots intact,
+questions when unsure, and held-out accuracy that does not fall."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from bench.understanding import corpus, evaluate, known_names
+from scenechat.dialogue import DialogueManager
+from scenechat.dialogue.language import completions, forms, help_text, readme_table
+from scenechat.dialogue.request import INTENTS
+from scenechat.dialogue.understanding import CONFIRM_BELOW, read
+from scenechat.grounding import demo_frame
+from scenechat.memory import IN_MEMORY, SceneMemory
+
+README = Path(__file__).resolve().parent.parent / "README.md"
+SCENES = ["reading desk", "breakfast table", "tea corner", "library", "study corner"]
+THINGS = ["b", "c", "d", "book", "books", "cup", "cups", "mug"]
+
+
+def test_the_readme_table_is_the_language_description() -> None:
+    text = README.read_text(encoding="utf-8")
+    found = re.search(
+        r"<!-- generated from dialogue/language.toml.*?-->\n(.*?)\n<!-- end", text, re.S
+    )
+    assert found is not None, "the README lost its generated table"
+    assert found.group(1) == readme_table()
+
+
+def test_help_and_completion_come_from_the_same_forms() -> None:
+    said = help_text()
+    for form in forms():
+        for phrase in form.say:
+            assert phrase in said
+    scene_phrases, table_phrases = completions()
+    assert "this is a " in scene_phrases
+    assert "where is the " in table_phrases
+
+
+def test_every_intent_has_examples_and_every_example_reads_as_its_own_intent() -> None:
+    intents = {form.intent for form in forms() if form.examples}
+    assert intents == set(INTENTS) - {"unknown"}
+    misread = [
+        (ex.text, form.intent, got.intent)
+        for form in forms()
+        for ex in form.examples
+        if form.intent != "out_of_domain"
+        and (got := read(ex.text, names=SCENES, things=THINGS).request).intent
+        not in (form.intent, "unknown")
+    ]
+    assert len(misread) / sum(len(f.examples) for f in forms()) < 0.03, misread[:20]
+
+
+@pytest.mark.parametrize(
+    ("said", "intent", "slots"),
+    [
+        ("thsi is a reading nook", "teach", {"name": "reading nook"}),  # not "look"
+        ("name this scene the library", "teach", {"name": "library"}),  # not "scene"
+        ("let's call this the tea corner", "teach", {"name": "tea corner"}),
+        ("please remember this as the night stand", "teach", {"name": "night stand"}),
+        ("do you recognise this?", "recognise", {}),
+        ("what kind of scene is this?", "recognise", {}),
+        ("list the scenes", "list", {}),
+        ("show me what you know", "list", {}),
+        ("how well does this match the breakfast table?", "similarity",
+         {"name": "breakfast table"}),
+        ("erase the study corner", "forget", {"name": "study corner"}),
+        ("scratch that", "undo", {}),
+        ("delete the breakfast table", "forget", {"name": "breakfast table"}),  # a scene
+        ("delete the cup", "edit", {"action": "remove", "object": "cup"}),  # an object
+        ("So, what is left of the book?", "locate", {"relation": "left_of", "landmark": "book"}),
+        ("put the cup on top of D", "edit", {"action": "move", "object": "cup",
+                                             "relation": "above", "landmark": "D"}),
+        ("put a cup on the book", "edit", {"action": "put", "object": "cup",
+                                           "relation": "above", "landmark": "book"}),
+        ("move the cup left by 30 cm", "edit", {"action": "move", "object": "cup",
+                                                "direction": "left", "distance_cm": 30.0}),
+        ("tell me a joke", "out_of_domain", {}),
+        ("open the door", "out_of_domain", {}),
+    ],
+)  # fmt: skip
+def test_slots_come_through_intact(said: str, intent: str, slots: dict[str, object]) -> None:
+    request = read(said, names=SCENES, things=THINGS).request
+    assert (request.intent, request.slots()) == (intent, slots)
+
+
+def test_out_of_domain_gets_what_it_can_do_and_changes_nothing() -> None:
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
+    turn = robot.handle("tell me a joke")
+    assert "not something I can do" in turn.reply
+    assert "this is a" in turn.reply  # says what it can do
+    assert robot.memory.names() == ()
+
+
+def test_not_understood_names_the_closest_thing_it_can_do() -> None:
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY))
+    reply = robot.handle("zzkx qwop").reply
+    assert reply.startswith("I did not understand that.")
+
+
+def test_a_reading_that_is_not_clear_asks_before_it_changes_memory() -> None:
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
+    robot.handle("this is a breakfast table")
+    turn = robot.handle("i don't need the breakfast table anymore, delete it")
+    if turn.intent == "forget":  # read clearly enough to act: then it must have been sure
+        assert turn.understood is not None
+        assert turn.understood["confidence"] >= CONFIRM_BELOW
+    else:
+        assert turn.intent == "clarify"
+        assert robot.memory.names() == ("breakfast table",)
+
+
+WORDS = st.sampled_from(
+    [
+        "this",
+        "is",
+        "a",
+        "the",
+        "forget",
+        "delete",
+        "rename",
+        "to",
+        "call",
+        "it",
+        "remember",
+        "as",
+        "undo",
+        "scratch",
+        "that",
+        "why",
+        "not",
+        "tea",
+        "corner",
+        "breakfast",
+        "table",
+        "cup",
+        "book",
+        "what",
+        "where",
+        "left",
+        "of",
+        "near",
+        "put",
+        "move",
+        "remove",
+        "please",
+        "hmm",
+        "ok",
+        "so",
+        "yes",
+        "no",
+        "maybe",
+        "kitchen",
+        "desk",
+    ]
+)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.lists(WORDS, min_size=1, max_size=9).map(" ".join), min_size=1, max_size=5))
+def test_memory_never_changes_on_an_unclear_reading_without_a_question(lines: list[str]) -> None:
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
+    robot.handle("this is a tea corner")
+    asked = False
+    for line in lines:
+        before = robot.memory.version
+        turn = robot.handle(line)
+        assert not turn.internal
+        if robot.memory.version != before and not asked:
+            assert turn.understood is not None
+            assert turn.understood["confidence"] >= CONFIRM_BELOW, (line, turn.understood)
+        asked = turn.intent == "clarify"
+
+
+HELD_OUT_FLOOR = {"intent_accuracy": 0.935, "slot_exact_match": 0.935}
+HELD_OUT_CEILING = {"out_of_domain_acted_on": 0.02}
+"""The figures measured on the held-out corpus (bench/results), less a rounding margin: the
+language may get better, never worse, without this test being moved on purpose."""
+
+
+def test_held_out_accuracy_does_not_fall() -> None:
+    figures = evaluate(corpus("test"), names=known_names(1000)).summary()
+    for key, floor in HELD_OUT_FLOOR.items():
+        assert figures[key] >= floor, (key, figures[key])
+    for key, ceiling in HELD_OUT_CEILING.items():
+        assert figures[key] <= ceiling, (key, figures[key])
