@@ -60,6 +60,11 @@ LIST_NAMES = 20
 LIST_RELATIONS = 12
 """...and the strongest this many relations; the JSON `hierarchy` key has every pair."""
 
+NEEDS_NO_PERCEPTS = frozenset(
+    {"help", "quit", "unknown", "list", "yes", "no", "undo", "rename", "forget"}
+)
+"""Intents answered from the memory alone: they never wait for a live source's first frame."""
+
 
 class DialogueManager(TableIntents):
     """Turns utterances into turns; holds the current percepts and the memory."""
@@ -71,9 +76,13 @@ class DialogueManager(TableIntents):
         frame: Frame | None = None,
         feed: Callable[[], Frame | None] | None = None,
         synonyms: Mapping[str, str] = DEFAULT_SYNONYMS,
+        first_frame: Callable[[], Frame] | None = None,
     ) -> None:
         """`feed`, when given, is asked before every turn for newer percepts (a stream);
-        `synonyms` maps the words people say to type names (mug -> Cup)."""
+        `synonyms` maps the words people say to type names (mug -> Cup); `first_frame`, for a
+        live source that has sent nothing yet, waits for its first frame before an utterance
+        that needs percepts (or raises a ScenechatError that becomes the turn's error)."""
+        self._first_frame = first_frame
         self.synonyms = dict(synonyms)
         self.memory = memory
         self.world: GroundedScene = ground(frame if frame is not None else demo_frame())
@@ -102,6 +111,7 @@ class DialogueManager(TableIntents):
         self.turns += 1
         if self._feed is not None and (newer := self._feed()) is not None:
             self.set_frame(newer)
+            self._first_frame = None
         try:
             self.memory.refresh()  # another scenechat may have taught something meanwhile
             turn = self._answer(utterance)
@@ -145,6 +155,9 @@ class DialogueManager(TableIntents):
             self._pending = Pending("utterance", request.corrected, self.world.individual)
             reply = f"Did you mean \u201c{request.corrected}\u201d? (yes/no)"
             return self._turn(utterance, "clarify", reply)
+        if self._first_frame is not None and request.intent not in NEEDS_NO_PERCEPTS:
+            self.set_frame(self._first_frame())
+            self._first_frame = None
         handler = getattr(self, f"_on_{request.intent}")
         turn: Turn = handler(utterance, request)
         if request.corrected is not None:

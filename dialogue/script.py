@@ -1,7 +1,8 @@
 """Dialogue scripts: conversations written down, played back, and checked.
 
 Format (INTERFACES.md): `#` comments and blank lines are ignored; `!percepts PATH` or
-`!percepts {...}` replaces the percepts (a path is relative to the script); `< TEXT` expects the
+`!percepts {...}` replaces the percepts (a path is relative to the script; `!percepts BAG#N` is
+the N-th detections message of a rosbag2 bag, `!percepts BAG` its last); `< TEXT` expects the
 reply to the previous utterance to contain TEXT (case-insensitive, white space folded); any other
 line is an utterance. A failed directive is reported as an `error` turn and the script goes on.
 """
@@ -16,7 +17,8 @@ from pathlib import Path
 from scenechat.dialogue.errors import ScriptError
 from scenechat.dialogue.manager import DialogueManager
 from scenechat.dialogue.turn import Turn
-from scenechat.grounding import Frame, FrameError, load_frame, parse_frame_text
+from scenechat.grounding import Frame, GroundingError, load_frame, parse_frame_text
+from scenechat.grounding.bag_source import bag_frame, is_bag
 
 MAX_SCRIPT_BYTES = 10_000_000
 
@@ -142,16 +144,22 @@ def _directive(manager: DialogueManager, script: Path, step: Step) -> Turn | Non
     try:
         if step.kind != "percepts":
             raise ScriptError(f"unknown directive {step.text.split()[0]!r}; scripts know !percepts")
-        manager.set_frame(_frame(script, step))
-    except (FrameError, ScriptError) as error:
+        manager.set_frame(_frame(script, step, manager))
+    except (GroundingError, ScriptError) as error:
         where = f"{script}:{step.line_number}"
         return manager.report_error(line, f"{where}: {error}")
     return None
 
 
-def _frame(script: Path, step: Step) -> Frame:
+def _frame(script: Path, step: Step, manager: DialogueManager) -> Frame:
     if not step.text:
         raise ScriptError("!percepts needs a frame file path or an inline JSON frame")
     if step.text.startswith("{"):
         return parse_frame_text(step.text, source=f"{script.name}:{step.line_number}")
+    bag, _, number = step.text.rpartition("#") if "#" in step.text else (step.text, "", "")
+    if is_bag(script.parent / bag):
+        if number and not number.isdigit():
+            raise ScriptError(f"!percepts {step.text}: expected BAG#N with N a number from 0")
+        index = int(number) if number else None
+        return bag_frame(script.parent / bag, index, topic=None, synonyms=manager.synonyms)
     return load_frame(script.parent / step.text)

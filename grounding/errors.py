@@ -11,3 +11,15 @@ class GroundingError(ScenechatError):
 
 class FrameError(GroundingError, ValueError):
     """A malformed percept frame; the message names the frame, the field and what was expected."""
+
+
+class RosExtraMissingError(GroundingError, LookupError):
+    """ROS 2 percepts were asked for but the optional `ros` extra (Zenoh, rosbags) is absent."""
+
+
+class MiddlewareError(GroundingError, OSError):
+    """A Zenoh endpoint or a rosbag2 bag that cannot be used; the message names it."""
+
+
+class NoPerceptsYetError(GroundingError, LookupError):
+    """No frame has come from a live source within the wait; names the topic and endpoint."""

@@ -16,6 +16,7 @@ from typing import TextIO
 
 from scenechat.grounding.errors import FrameError
 from scenechat.grounding.frame import Frame, parse_frame_text
+from scenechat.grounding.newest import NewestFrame
 
 MAX_LINE_CHARS = 10_000_000
 POLL_S = 0.05
@@ -32,8 +33,7 @@ class FrameStream:
         self._lines = lines
         self._follow = follow
         self._report = report
-        self._lock = threading.Lock()
-        self._newest: Frame | None = None
+        self.slot = NewestFrame()
         self._read_any = threading.Event()
         self._stopped = threading.Event()
         self._thread = threading.Thread(target=self._run, name="scenechat-percepts", daemon=True)
@@ -53,9 +53,7 @@ class FrameStream:
 
     def latest(self) -> Frame | None:
         """The newest frame since the last call, or None when none came."""
-        with self._lock:
-            frame, self._newest = self._newest, None
-        return frame
+        return self.slot.take()
 
     def wait_for_first(self, timeout_s: float) -> None:
         """Give the stream a moment to deliver its first frame (or its first bad line)."""
@@ -102,5 +100,4 @@ class FrameStream:
         except FrameError as error:
             self._report(f"{error}; line skipped, the percepts stay as they were")
             return
-        with self._lock:
-            self._newest = frame
+        self.slot.put(frame)

@@ -4,6 +4,7 @@
     scenechat run SCRIPT... [opts]   play dialogue scripts; exit 0 only if every expectation held
     scenechat review FILE.rrd        summarise a recorded session
     scenechat export --fuzzydl PATH  write the learned scenes as a fuzzyDL knowledge base
+    scenechat serve [options]        answer utterances from ROS 2 topics (robot side, no terminal)
 
 Exit status: 0 success, 1 an expectation failed, 2 a usage or input error (with one message).
 """
@@ -23,13 +24,15 @@ from scenechat import paths
 from scenechat.chat import chat
 from scenechat.dialogue import ScriptResult, Turn, play
 from scenechat.errors import UsageError
+from scenechat.grounding.ros_messages import require_ros
+from scenechat.grounding.zenoh_source import DEFAULT_ENDPOINT, domain_id_from_env
 from scenechat.memory import IN_MEMORY, SceneMemory, write_knowledge_base
 from scenechat.reasoner import ScenechatError
-from scenechat.session import Percepts, Session
+from scenechat.session import LiveOptions, Percepts, Session
 
 USAGE_ERROR = 2
 EXPECTATION_FAILED = 1
-COMMANDS = ("chat", "run", "review", "export")
+COMMANDS = ("chat", "run", "review", "export", "serve")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -62,7 +65,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 # -- commands ------------------------------------------------------------------------------
 def _chat(options: argparse.Namespace) -> int:
-    percepts = Percepts(options.percepts)
+    percepts = _percepts(options)
     speech = _terminal() if options.percepts == "-" else None
     with percepts, Session(options, percepts) as session:
         return chat(
@@ -75,7 +78,7 @@ def _chat(options: argparse.Namespace) -> int:
 
 
 def _run(options: argparse.Namespace) -> int:
-    percepts = Percepts(options.percepts)
+    percepts = _percepts(options)
     failed = 0
     with percepts, Session(options, percepts) as session:
         for script in options.scripts:
@@ -88,6 +91,35 @@ def _run(options: argparse.Namespace) -> int:
             if session.manager.finished:
                 break
     return EXPECTATION_FAILED if failed else 0
+
+
+def _serve(options: argparse.Namespace) -> int:
+    from scenechat.serve import report_serve, serve  # noqa: PLC0415 - only this command serves
+
+    require_ros()
+    percepts = _percepts(options)
+    domain = options.ros_domain_id if options.ros_domain_id is not None else domain_id_from_env()
+    with percepts, Session(options, percepts) as session:
+        return serve(
+            session.manager,
+            endpoint=options.zenoh_connect or DEFAULT_ENDPOINT,
+            domain_id=domain,
+            form=options.ros_bridge,
+            on_turn=lambda turn: _print_turn(turn, as_json=options.json),
+            report=report_serve,
+        )
+
+
+ROS_OPTIONS = ("zenoh_connect", "ros_domain_id", "percepts_wait", "topic")
+
+
+def _percepts(options: argparse.Namespace) -> Percepts:
+    """The percepts of --percepts; the ROS options need the `ros` extra, and say so."""
+    if any(getattr(options, name, None) is not None for name in ROS_OPTIONS) or (
+        options.percepts or ""
+    ).startswith("ros2:"):
+        require_ros()
+    return Percepts(options.percepts, LiveOptions.from_options(options))
 
 
 def _review(options: argparse.Namespace) -> int:
@@ -169,6 +201,25 @@ def _count(text: str) -> int:
     return value
 
 
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds >= 0, got {text!r}") from None
+    if not 0.0 <= value < 86_400.0:
+        raise argparse.ArgumentTypeError(f"expected seconds >= 0 (under a day), got {text!r}")
+    return value
+
+
+def _endpoint(text: str) -> str:
+    protocol, _, address = text.partition("/")
+    if protocol not in ("tcp", "udp", "tls", "quic", "ws", "unixsock-stream") or not address:
+        raise argparse.ArgumentTypeError(
+            f"expected a Zenoh endpoint such as {DEFAULT_ENDPOINT}, got {text!r}"
+        )
+    return text
+
+
 def _version() -> str:
     """The installed distribution's version: pyproject.toml is the one place it is written."""
     try:
@@ -221,12 +272,46 @@ def _parser() -> argparse.ArgumentParser:
         help="plot the degrees of at most N learned scenes per turn, the best-matching"
         " (default 100; each costs the recording about 1 KB a turn)",
     )
+    ros = shared.add_argument_group(
+        "ROS 2 percepts (the 'ros' extra: pip install 'scenechat[ros]')"
+    )
+    ros.add_argument(
+        "--zenoh-connect",
+        type=_endpoint,
+        metavar="ENDPOINT",
+        help=f"the Zenoh router to connect to (default {DEFAULT_ENDPOINT}); never listens",
+    )
+    ros.add_argument(
+        "--ros-domain-id",
+        type=_count,
+        metavar="N",
+        help="the ROS 2 domain of rmw_zenoh's keys (default $ROS_DOMAIN_ID, else 0)",
+    )
+    ros.add_argument(
+        "--percepts-wait",
+        type=_seconds,
+        metavar="S",
+        help="how long an utterance waits for the first live frame (default 5)",
+    )
+    ros.add_argument(
+        "--topic", metavar="TOPIC", help="the detections topic of a bag that has several"
+    )
     chat_parser = commands.add_parser("chat", parents=[shared], help="talk to the robot")
     chat_parser.add_argument("--connect", metavar="URL", help="stream to a running rerun viewer")
     chat_parser.set_defaults(handler=_chat)
     run_parser = commands.add_parser("run", parents=[shared], help="play dialogue scripts")
     run_parser.add_argument("scripts", nargs="+", metavar="SCRIPT")
     run_parser.set_defaults(handler=_run)
+    serve_parser = commands.add_parser(
+        "serve", parents=[shared], help="answer utterances from ROS 2 topics (robot side)"
+    )
+    serve_parser.add_argument(
+        "--ros-bridge",
+        choices=("rmw_zenoh", "ros2dds"),
+        default="rmw_zenoh",
+        help="publish answers in rmw_zenoh's key form (default) or zenoh-bridge-ros2dds's",
+    )
+    serve_parser.set_defaults(handler=_serve)
     review_parser = commands.add_parser("review", help="summarise a recorded session")
     review_parser.add_argument("recording", metavar="FILE.rrd")
     review_parser.add_argument(

@@ -10,7 +10,8 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from scenechat import paths
@@ -23,6 +24,13 @@ from scenechat.grounding import (
     FrameStream,
     demo_frame,
     load_frame,
+)
+from scenechat.grounding.bag_source import BagReplay, is_bag
+from scenechat.grounding.errors import NoPerceptsYetError
+from scenechat.grounding.zenoh_source import (
+    DEFAULT_ENDPOINT,
+    ZenohFrameSource,
+    domain_id_from_env,
 )
 from scenechat.memory import SceneMemory
 from scenechat.viz.recorder import Recorder, open_recorder
@@ -51,9 +59,12 @@ class Session:
             frame=percepts.frame,
             feed=percepts.feed,
             synonyms={**DEFAULT_SYNONYMS, **_synonyms(options.synonyms)},
+            first_frame=percepts.first_frame,
         )
         self.recorder = _recorder(options)
         if self.recorder is not None:
+            if isinstance(percepts.stream, ZenohFrameSource | BagReplay):
+                self.recorder.frames_dropped = percepts.frames_dropped
             self.manager.observe(self.recorder)
 
     def __enter__(self) -> Session:
@@ -80,20 +91,64 @@ def _recorder(options: argparse.Namespace) -> Recorder | None:
 
 STREAM_SUFFIXES = (".jsonl", ".ndjson")
 FIRST_FRAME_WAIT_S = 2.0
+ROS_PREFIX = "ros2:"
+STALE_AFTER_S = 2.0
+"""A live frame older than this is named with its age at the turn that uses it."""
+
+
+@dataclass(frozen=True, slots=True)
+class LiveOptions:
+    """How to reach live ROS 2 percepts (the command line's ROS options)."""
+
+    synonyms: Mapping[str, str] = field(default_factory=lambda: dict(DEFAULT_SYNONYMS))
+    zenoh_connect: str = DEFAULT_ENDPOINT
+    ros_domain_id: int | None = None
+    percepts_wait_s: float = 5.0
+    topic: str | None = None
+
+    @classmethod
+    def from_options(cls, options: argparse.Namespace) -> LiveOptions:
+        return cls(
+            synonyms={**DEFAULT_SYNONYMS, **_synonyms(options.synonyms)},
+            zenoh_connect=getattr(options, "zenoh_connect", None) or DEFAULT_ENDPOINT,
+            ros_domain_id=getattr(options, "ros_domain_id", None),
+            percepts_wait_s=_or(getattr(options, "percepts_wait", None), 5.0),
+            topic=getattr(options, "topic", None),
+        )
+
+
+Source = FrameStream | ZenohFrameSource | BagReplay
 
 
 class Percepts:
     """Where the percepts come from: the demo table, a frame file, or a stream of frames.
 
     `--percepts FILE.json` is one frame; `FILE.jsonl` (or `.ndjson`) is a JSON Lines stream,
-    followed as it grows; `-` is a stream on standard input.
+    followed as it grows; `-` is a stream on standard input; `ros2:TOPIC` is live ROS 2
+    detections over Zenoh; a rosbag2 bag (folder, `.mcap` or `.db3`) is replayed at its pace.
     """
 
-    def __init__(self, option: str | None) -> None:
-        self.stream: FrameStream | None = None
+    def __init__(self, option: str | None, live: LiveOptions | None = None) -> None:
+        self.stream: Source | None = None
+        self.first_frame: Callable[[], Frame] | None = None
+        self._live = live or LiveOptions()
         if option is None:
             self.frame = demo_frame(DEFAULT_DEMO_SCENE)
             self.description = f"the demo table (the paper's scene {DEFAULT_DEMO_SCENE})"
+            return
+        if option.startswith(ROS_PREFIX):
+            self._open_ros(option[len(ROS_PREFIX) :])
+            return
+        if is_bag(Path(option)):
+            self.stream = BagReplay(
+                Path(option),
+                topic=self._live.topic,
+                synonyms=self._live.synonyms,
+                report=report_percepts,
+            )
+            self.stream.wait_for_first(FIRST_FRAME_WAIT_S)
+            self.frame = self.stream.latest() or Frame(objects=(), relations=None, source=option)
+            self.description = f"the bag {option}, replayed at its recorded pace"
             return
         if option == "-" or option.endswith(STREAM_SUFFIXES):
             self.stream = (
@@ -109,9 +164,55 @@ class Percepts:
         self.frame = load_frame(Path(option))
         self.description = f"the frame in {option}"
 
+    def _open_ros(self, topic: str) -> None:
+        live = self._live
+        if not topic.strip("/"):
+            raise UsageError("--percepts ros2:TOPIC needs a topic, such as ros2:/detections")
+        domain = live.ros_domain_id if live.ros_domain_id is not None else domain_id_from_env()
+        source = ZenohFrameSource(
+            topic,
+            endpoint=live.zenoh_connect,
+            domain_id=domain,
+            synonyms=live.synonyms,
+            report=report_percepts,
+        )
+        self.stream = source
+        where = f"{source.topic} at {live.zenoh_connect}"
+        self.description = f"ROS 2 detections on {where} (domain {domain})"
+        self.frame = Frame(objects=(), relations=None, source=source.name)
+        wait_s = live.percepts_wait_s
+
+        def first_frame() -> Frame:
+            if source.wait_for_first(wait_s) and (frame := source.latest()) is not None:
+                return frame
+            raise NoPerceptsYetError(
+                f"no percepts have come from {where} in {wait_s:g} s; is the detector"
+                " publishing vision_msgs/msg/Detection3DArray there?"
+            )
+
+        self.first_frame = first_frame
+
     @property
     def feed(self) -> Callable[[], Frame | None] | None:
-        return self.stream.latest if self.stream is not None else None
+        return self._take if self.stream is not None else None
+
+    @property
+    def frames_dropped(self) -> Callable[[], int] | None:
+        """The live source's count of frames a newer one replaced before a turn took them."""
+        stream = self.stream
+        return (lambda: stream.slot.dropped) if stream is not None else None
+
+    def _take(self) -> Frame | None:
+        assert self.stream is not None
+        frame = self.stream.latest()
+        age = self.stream.slot.age_s()
+        live = isinstance(self.stream, ZenohFrameSource)
+        if live and age is not None and age > STALE_AFTER_S:
+            report_percepts(
+                f"the percepts are {age:.1f} s old: nothing new has come from"
+                f" {self.stream.topic} at {self.stream.endpoint}; going on with the last frame it sent"
+            )
+        return frame
 
     def __enter__(self) -> Percepts:
         return self
@@ -142,3 +243,7 @@ def _synonyms(option: str | None) -> dict[str, str]:
 
 def report_percepts(message: str) -> None:
     print(f"scenechat: {message}", file=sys.stderr, flush=True)
+
+
+def _or(value: float | None, default: float) -> float:
+    return default if value is None else value

@@ -14,6 +14,7 @@ import queue
 import sys
 import threading
 import uuid
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +43,8 @@ class Recorder:
         self.strict = strict
         self.options = options or LoggingOptions()
         self.failed: str | None = None
+        self.frames_dropped: Callable[[], int] | None = None
+        """Set for a live percept source: its dropped-frame count is logged with each turn."""
         self._state = RecordingState()
         self._events: queue.Queue[tuple[TurnEvent | None, threading.Event]] = queue.Queue()
         self._worker = threading.Thread(target=self._run, name="scenechat-recorder", daemon=True)
@@ -95,6 +98,8 @@ class Recorder:
 
     def _log(self, rr: Any, rec: Any, event: TurnEvent) -> None:
         log_turn(rr, rec, event, self._state, self.options)
+        if self.frames_dropped is not None:
+            rec.log(paths.FRAMES_DROPPED, rr.Scalars(float(self.frames_dropped())))
         rec.flush(timeout_sec=TURN_TIMEOUT_S)
 
     def _finish(self, rec: Any) -> None:

@@ -40,6 +40,7 @@ def review(recording: Path, *, web: bool = False, port: int = 9090) -> int:
     _print_classes(recording, entities)
     _print_hierarchy(recording)
     _print_timings(recording)
+    _print_frames_dropped(recording)
     return 0
 
 
@@ -138,3 +139,11 @@ def _print_timings(recording: Path) -> None:
     rows = entity_rows(recording, paths.TIMING, ("Scalars:scalars",))
     print("\nTurn timings (ms)")
     print("  " + ", ".join(f"{row.turn}: {row.values['Scalars:scalars'][0]:.2f}" for row in rows))
+
+
+def _print_frames_dropped(recording: Path) -> None:
+    """Only for sessions with live percepts: how many frames came faster than the turns."""
+    rows = entity_rows(recording, paths.FRAMES_DROPPED, ("Scalars:scalars",))
+    if rows:
+        dropped = int(rows[-1].values["Scalars:scalars"][0])
+        print(f"\nPercept frames dropped (a newer one came before a turn took it): {dropped}")
