@@ -5,7 +5,13 @@ Frames are validated once, here, at the boundary (`load_frame`, `parse_frame_tex
 """
 
 from scenechat.grounding.demo import DEFAULT_DEMO_SCENE, DEMO_SCENES, demo_frame
-from scenechat.grounding.errors import FrameError, GroundingError
+from scenechat.grounding.errors import (
+    FrameError,
+    GroundingError,
+    MiddlewareError,
+    NoPerceptsYetError,
+    RosExtraMissingError,
+)
 from scenechat.grounding.frame import (
     DEFAULT_SIZE_M,
     Frame,
@@ -43,10 +49,13 @@ __all__ = [
     "GivenRelation",
     "GroundedScene",
     "GroundingError",
+    "MiddlewareError",
+    "NoPerceptsYetError",
     "PerceivedObject",
     "Related",
     "RelationDegree",
     "Resolution",
+    "RosExtraMissingError",
     "demo_frame",
     "directional_degrees",
     "ground",

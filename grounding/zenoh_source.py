@@ -28,6 +28,7 @@ from typing import Any
 from scenechat.grounding import ros_messages
 from scenechat.grounding.detections import frame_from_detections
 from scenechat.grounding.errors import FrameError, MiddlewareError
+from scenechat.grounding.frame import Frame
 from scenechat.grounding.newest import NewestFrame
 
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
@@ -119,7 +120,7 @@ class ZenohFrameSource:
         ]
 
     # -- the interface the dialogue sees (as FrameStream's) ---------------------------------
-    def latest(self) -> Any:  # Frame | None
+    def latest(self) -> Frame | None:
         return self.slot.take()
 
     def wait_for_first(self, timeout_s: float) -> bool:

@@ -203,14 +203,14 @@ class Percepts:
         return (lambda: stream.slot.dropped) if stream is not None else None
 
     def _take(self) -> Frame | None:
-        assert self.stream is not None
-        frame = self.stream.latest()
-        age = self.stream.slot.age_s()
-        live = isinstance(self.stream, ZenohFrameSource)
-        if live and age is not None and age > STALE_AFTER_S:
+        stream = self.stream
+        assert stream is not None
+        frame = stream.latest()
+        age = stream.slot.age_s()
+        if isinstance(stream, ZenohFrameSource) and age is not None and age > STALE_AFTER_S:
             report_percepts(
-                f"the percepts are {age:.1f} s old: nothing new has come from"
-                f" {self.stream.topic} at {self.stream.endpoint}; going on with the last frame it sent"
+                f"the percepts are {age:.1f} s old: nothing new has come from {stream.topic} at"
+                f" {stream.endpoint}; going on with the last frame it sent"
             )
         return frame
 

@@ -1,0 +1,128 @@
+"""A stand-in robot for the ROS 2 tests: a Zenoh router on a loopback port, and bags.
+
+Messages are built and CDR-encoded by rosbags (through scenechat's registered vision_msgs
+types); the router is a Zenoh session in router mode listening on 127.0.0.1 only, with
+scouting off, as the robot's rmw_zenoh router (rmw_zenohd) would be.
+"""
+
+from __future__ import annotations
+
+import json
+import socket
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+zenoh = pytest.importorskip("zenoh", reason="the 'ros' extra (eclipse-zenoh) is not installed")
+pytest.importorskip("rosbags", reason="the 'ros' extra (rosbags) is not installed")
+
+from scenechat.grounding import ros_messages  # noqa: E402
+from scenechat.grounding.ros_messages import Detected  # noqa: E402
+
+DETECTIONS = ros_messages.DETECTIONS_TYPE
+DETECTIONS_HASH = "RIHS01_793f5eab9595ac1c0da07873cc859db42eae51f0ee76056db8562515d830e018"
+"""vision_msgs/msg/Detection3DArray's type hash as published for ROS 2 (Jazzy and later)."""
+STRING_HASH = "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
+"""std_msgs/msg/String's type hash as published for ROS 2."""
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+def endpoint(port: int) -> str:
+    return f"tcp/127.0.0.1:{port}"
+
+
+def open_router(port: int) -> Any:
+    config = {
+        "mode": "router",
+        "listen": {"endpoints": [endpoint(port)]},
+        "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": False}},
+    }
+    return zenoh.open(zenoh.Config.from_json5(json.dumps(config)))
+
+
+@contextmanager
+def router(port: int | None = None) -> Iterator[tuple[Robot, str]]:
+    """A router session (as a Robot) and the endpoint it listens on."""
+    port = port or free_port()
+    session = open_router(port)
+    try:
+        yield Robot(session), endpoint(port)
+    finally:
+        session.close()
+
+
+def rmw_key(topic: str = "detections", *, domain: int = 0, type_part: str | None = None) -> str:
+    """rmw_zenoh's key, spelled out here (not with scenechat's helper) from its documented form."""
+    type_part = type_part or "vision_msgs::msg::dds_::Detection3DArray_"
+    return f"{domain}/{topic}/{type_part}/{DETECTIONS_HASH}"
+
+
+def table(
+    objects: Sequence[tuple[str, str, float, tuple[float, float, float]]],
+    *,
+    frame_id: str = "base_link",
+    size_m: tuple[float, float, float] = (0.1, 0.1, 0.1),
+) -> bytes:
+    """CDR bytes of a Detection3DArray: (id, class_id, score, centre) per detection."""
+    detected = [Detected(i, ((c, s),), centre_m=p, size_m=size_m) for i, c, s, p in objects]
+    message = ros_messages.detections_message(detected, frame_id=frame_id, stamp_ns=1)
+    return ros_messages.encode(message, DETECTIONS)
+
+
+# The scene INTERFACES.md shows, in the REP 103 body frame: table (x, y, z) is body (y, -x, z).
+BOOK_AND_CUP_RIGHT = [("B", "book", 1.0, (0.40, 0.0, 0.02)), ("D", "mug", 0.9, (0.42, -0.30, 0.02))]
+BOOK_AND_CUP_LEFT = [("B", "book", 1.0, (0.40, 0.0, 0.02)), ("D", "mug", 0.9, (0.42, 0.30, 0.02))]
+
+
+def write_bag(
+    path: Path,
+    messages: Sequence[tuple[int, bytes]],
+    *,
+    topic: str = "/detections",
+    storage: str = "mcap",
+    typename: str = DETECTIONS,
+) -> Path:
+    """A rosbag2 bag (version 9) of (stamp_ns, CDR) messages on one topic."""
+    from rosbags.rosbag2 import StoragePlugin, Writer  # noqa: PLC0415
+
+    plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3
+    with Writer(path, version=9, storage_plugin=plugin) as writer:
+        connection = writer.add_connection(topic, typename, typestore=ros_messages.typestore())
+        for stamp, raw in messages:
+            writer.write(connection, stamp, raw)
+    return path
+
+
+def wait_until(condition: Any, timeout_s: float = 5.0) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(0.02)
+    return bool(condition())
+
+
+class Robot:
+    """Publishes on a router session once a subscriber has been matched (no lost first message)."""
+
+    def __init__(self, session: Any) -> None:
+        self.session = session
+        self._publishers: dict[str, Any] = {}
+
+    def put(self, key: str, raw: bytes, *, attachment: bytes | None = None) -> None:
+        if key not in self._publishers:
+            publisher = self.session.declare_publisher(key)
+            assert wait_until(lambda: publisher.matching_status.matching, 10.0), (
+                f"no subscriber matched {key}"
+            )
+            self._publishers[key] = publisher
+        self._publishers[key].put(raw, attachment=attachment)
