@@ -126,3 +126,66 @@ class Robot:
             )
             self._publishers[key] = publisher
         self._publishers[key].put(raw, attachment=attachment)
+
+
+class Detector:
+    """A detector publishing a table at `rate_hz` on a thread until stopped."""
+
+    def __init__(self, robot: Robot, *, key: str, raw: bytes, rate_hz: float = 30.0) -> None:
+        import threading  # noqa: PLC0415
+
+        self.robot, self.key, self.raw, self.rate_hz = robot, key, raw, rate_hz
+        self.published = 0
+        self._stop = threading.Event()
+        robot.put(key, raw)  # waits for the subscriber
+        self.published = 1
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while not self._stop.wait(1.0 / self.rate_hz):
+            self.robot.put(self.key, self.raw)
+            self.published += 1
+
+    def stop(self) -> None:
+        self._stop.set()
+        self._thread.join(2.0)
+
+
+def sockets_of(pid: int) -> list[tuple[str, str, str, str]]:
+    """(protocol, local address, remote address, state) of every inet socket `pid` holds."""
+    import os  # noqa: PLC0415
+
+    inodes = set()
+    for fd in os.listdir(f"/proc/{pid}/fd"):
+        try:
+            target = os.readlink(f"/proc/{pid}/fd/{fd}")
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[len("socket:[") : -1])
+    found = []
+    for protocol in ("tcp", "tcp6", "udp", "udp6"):
+        with open(f"/proc/{pid}/net/{protocol}", encoding="ascii") as table_file:
+            next(table_file)
+            for line in table_file:
+                fields = line.split()
+                if fields[9] in inodes:
+                    found.append((protocol, _address(fields[1]), _address(fields[2]), fields[3]))
+    return found
+
+
+def _address(hex_address: str) -> str:
+    """/proc/net's hex ip:port as text (IPv4 and IPv6)."""
+    import ipaddress  # noqa: PLC0415
+
+    host, port = hex_address.split(":")
+    raw = bytes.fromhex(host)
+    if len(raw) == 4:
+        ip = ipaddress.IPv4Address(raw[::-1])
+    else:
+        ip = ipaddress.IPv6Address(b"".join(raw[i : i + 4][::-1] for i in range(0, 16, 4)))
+    return f"{ip}:{int(port, 16)}"
+
+
+TCP_LISTEN = "0A"

@@ -111,9 +111,7 @@ def test_newest_frame_wins_and_replaced_frames_are_counted() -> None:
         finally:
             frames.close()
     assert frame is not None
-    assert {o.id: o.position_in_table_m for o in frame.objects}["D"][0] == pytest.approx(
-        -0.30
-    )
+    assert {o.id: o.position_in_table_m for o in frame.objects}["D"][0] == pytest.approx(-0.30)
     assert frames.slot.dropped == 5
 
 

@@ -1,0 +1,200 @@
+"""The command line on live ROS 2 detections, as a person uses it, with a stand-in robot.
+
+A Zenoh router-mode session on a loopback port plays the robot; a detector thread publishes a
+table at 30 Hz while the person talks to `scenechat chat --json --percepts ros2:/detections`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from tests.conftest import read_until, say, scenechat, start_scenechat
+from tests.ros_support import (
+    BOOK_AND_CUP_LEFT,
+    BOOK_AND_CUP_RIGHT,
+    TCP_LISTEN,
+    Detector,
+    Robot,
+    free_port,
+    open_router,
+    rmw_key,
+    router,
+    sockets_of,
+    table,
+)
+
+
+class Chat:
+    """`scenechat chat --json` with pipes: one utterance in, one JSON turn out."""
+
+    def __init__(self, *args: str) -> None:
+        self.process = start_scenechat("chat", "--json", *args)
+
+    def turn(self, text: str) -> dict[str, Any]:
+        say(self.process, text + "\n")
+        line = read_until(self.process, "\n", timeout_s=60.0)
+        assert line.strip(), f"no turn for {text!r}; stderr: {self.stderr()}"
+        return json.loads(line)  # type: ignore[no-any-return]
+
+    def stderr(self) -> str:
+        self.close()
+        assert self.process.stderr is not None
+        return self.process.stderr.read()
+
+    def close(self) -> int:
+        if self.process.poll() is None:
+            assert self.process.stdin is not None
+            self.process.stdin.close()
+            self.process.wait(30)
+        return self.process.returncode
+
+
+def test_a_person_teaches_and_recognises_scenes_on_live_detections(tmp_path: Path) -> None:
+    memory, recording = tmp_path / "memory.db", tmp_path / "session.rrd"
+    with router() as (robot, endpoint):
+        chat = Chat(
+            "--percepts", "ros2:/detections", "--zenoh-connect", endpoint,
+            "--memory", str(memory), "--record", str(recording),
+        )  # fmt: skip
+        detector = Detector(robot, key=rmw_key(), raw=table(BOOK_AND_CUP_RIGHT), rate_hz=30.0)
+        try:
+            taught = chat.turn("this is tidy")
+            time.sleep(0.3)  # ~9 frames come while the person thinks
+            detector.raw = table(BOOK_AND_CUP_LEFT)
+            time.sleep(0.3)
+            other = chat.turn("this is messy")
+            detector.raw = table(BOOK_AND_CUP_RIGHT)
+            time.sleep(0.3)
+            recognised = chat.turn("what scene is this")
+        finally:
+            detector.stop()
+            errors = chat.stderr()
+    assert chat.process.returncode == 0
+    assert taught["intent"] == "teach"
+    # D (a mug: Cup) is right of B (a book), as seen from the robot
+    assert "hasCupRight" in taught["scene"]
+    assert "hasBookLeft" in taught["scene"]
+    assert "hasCupLeft" in other["scene"]
+    assert "hasCupRight" not in other["scene"]
+    assert recognised["matches"][0]["name"] == "tidy"
+    assert recognised["matches"][0]["degree"] == 1.0
+    assert "Traceback" not in errors
+    review = scenechat("review", str(recording))
+    assert review.returncode == 0, review.stderr
+    dropped = [line for line in review.stdout.splitlines() if "frames dropped" in line]
+    assert dropped, review.stdout
+    # frames came at 30 Hz but turns took only three: most were replaced before a turn looked
+    assert int(dropped[0].rsplit(":", 1)[1]) >= 10
+
+
+def test_the_router_going_away_and_back_the_chat_goes_on_and_says_how_old() -> None:
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    session = open_router(port)
+    robot = Robot(session)
+    chat = Chat(
+        "--percepts",
+        "ros2:/detections",
+        "--zenoh-connect",
+        endpoint,
+        "--memory",
+        ":memory:",
+        "--no-record",
+    )
+    try:
+        robot.put("detections", table(BOOK_AND_CUP_RIGHT))  # the bridge's key form
+        assert chat.turn("this is tidy")["intent"] == "teach"
+        session.close()  # the robot's router goes away
+        time.sleep(2.5)
+        during = chat.turn("what scene is this")
+        session = open_router(port)  # and comes back
+        robot = Robot(session)
+        robot.put("detections", table(BOOK_AND_CUP_LEFT))
+        time.sleep(0.2)
+        after = chat.turn("what scene is this")
+    finally:
+        errors = chat.stderr()
+        session.close()
+    assert during["matches"][0] == {"name": "tidy", "degree": 1.0}  # the last frame
+    assert "s old: nothing new has come from /detections at " + endpoint in errors
+    assert "hasCupLeft" in after["scene"]  # the new frame, after the router came back
+    assert "Traceback" not in errors
+
+
+def test_an_endpoint_with_nothing_behind_it_is_one_message_and_exit_2() -> None:
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    result = scenechat(
+        "chat", "--percepts", "ros2:/detections", "--zenoh-connect", endpoint, stdin="hello\n"
+    )
+    assert result.returncode == 2
+    assert result.stdout == ""
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert f"cannot reach a Zenoh router at {endpoint}" in lines[0]
+
+
+def test_before_the_first_frame_an_utterance_that_needs_percepts_waits_then_errs() -> None:
+    with router() as (_, endpoint):
+        chat = Chat("--percepts", "ros2:/detections", "--zenoh-connect", endpoint,
+                    "--percepts-wait", "0.5", "--memory", ":memory:", "--no-record")  # fmt: skip
+        try:
+            helped = chat.turn("help")
+            waited = chat.turn("what scene is this")
+        finally:
+            chat.close()
+    assert helped["intent"] == "help"
+    assert helped["ms"] < 400  # help needs no percepts: it did not wait the 500 ms
+    assert waited["intent"] == "error"
+    assert waited["ms"] >= 500
+    assert f"no percepts have come from /detections at {endpoint} in 0.5 s" in waited["error"]
+
+
+def test_the_chat_connects_to_loopback_only_and_never_listens_or_scouts() -> None:
+    with router() as (robot, endpoint):
+        chat = Chat(
+            "--percepts",
+            "ros2:/detections",
+            "--zenoh-connect",
+            endpoint,
+            "--memory",
+            ":memory:",
+            "--no-record",
+        )
+        try:
+            robot.put(rmw_key(), table(BOOK_AND_CUP_RIGHT))
+            assert chat.turn("what do you see")["intent"] == "describe"
+            held = sockets_of(chat.process.pid)
+        finally:
+            chat.close()
+    assert held, "the chat holds its connection to the router"
+    port = endpoint.rsplit(":", 1)[1]
+    for protocol, local, remote, state in held:
+        assert protocol.startswith("tcp"), f"a {protocol} socket (scouting?): {local}"
+        assert state != TCP_LISTEN, f"a listening socket on {local}"
+        assert remote in (f"127.0.0.1:{port}", f"::ffff:127.0.0.1:{port}"), remote
+
+
+def test_without_the_ros_extra_the_ros_options_say_how_to_install_it() -> None:
+    hide = (
+        "import sys; sys.modules['zenoh'] = None; sys.modules['rosbags'] = None; "
+        "sys.modules['rosbags.typesys'] = None; "
+        "from scenechat.cli import main; sys.exit(main(sys.argv[1:]))"
+    )
+    for args in (
+        ["chat", "--percepts", "ros2:/detections"],
+        ["run", "--zenoh-connect", "tcp/127.0.0.1:7447", "x.txt"],
+        ["serve"],
+    ):
+        result = subprocess.run(
+            [sys.executable, "-c", hide, *args], capture_output=True, text=True, timeout=60,
+            env={**os.environ}, check=False,
+        )  # fmt: skip
+        assert result.returncode == 2, (args, result.stderr)
+        assert "pip install 'scenechat[ros]'" in result.stderr
+        assert "Traceback" not in result.stderr
