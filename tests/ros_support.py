@@ -23,6 +23,8 @@ pytest.importorskip("rosbags", reason="the 'ros' extra (rosbags) is not installe
 from scenechat.grounding import ros_messages  # noqa: E402
 from scenechat.grounding.ros_messages import Detected  # noqa: E402
 
+from tests.conftest import read_until, say, start_scenechat  # noqa: E402
+
 DETECTIONS = ros_messages.DETECTIONS_TYPE
 DETECTIONS_HASH = "RIHS01_793f5eab9595ac1c0da07873cc859db42eae51f0ee76056db8562515d830e018"
 """vision_msgs/msg/Detection3DArray's type hash as published for ROS 2 (Jazzy and later)."""
@@ -189,3 +191,28 @@ def _address(hex_address: str) -> str:
 
 
 TCP_LISTEN = "0A"
+
+
+class Chat:
+    """`scenechat chat --json` with pipes: one utterance in, one JSON turn out."""
+
+    def __init__(self, *args: str) -> None:
+        self.process = start_scenechat("chat", "--json", *args)
+
+    def turn(self, text: str) -> dict[str, Any]:
+        say(self.process, text + "\n")
+        line = read_until(self.process, "\n", timeout_s=60.0)
+        assert line.strip(), f"no turn for {text!r}; stderr: {self.stderr()}"
+        return json.loads(line)  # type: ignore[no-any-return]
+
+    def stderr(self) -> str:
+        self.close()
+        assert self.process.stderr is not None
+        return self.process.stderr.read()
+
+    def close(self) -> int:
+        if self.process.poll() is None:
+            assert self.process.stdin is not None
+            self.process.stdin.close()
+            self.process.wait(30)
+        return self.process.returncode

@@ -6,19 +6,18 @@ table at 30 Hz while the person talks to `scenechat chat --json --percepts ros2:
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Any
 
-from tests.conftest import read_until, say, scenechat, start_scenechat
+from tests.conftest import scenechat
 from tests.ros_support import (
     BOOK_AND_CUP_LEFT,
     BOOK_AND_CUP_RIGHT,
     TCP_LISTEN,
+    Chat,
     Detector,
     Robot,
     free_port,
@@ -28,31 +27,6 @@ from tests.ros_support import (
     sockets_of,
     table,
 )
-
-
-class Chat:
-    """`scenechat chat --json` with pipes: one utterance in, one JSON turn out."""
-
-    def __init__(self, *args: str) -> None:
-        self.process = start_scenechat("chat", "--json", *args)
-
-    def turn(self, text: str) -> dict[str, Any]:
-        say(self.process, text + "\n")
-        line = read_until(self.process, "\n", timeout_s=60.0)
-        assert line.strip(), f"no turn for {text!r}; stderr: {self.stderr()}"
-        return json.loads(line)  # type: ignore[no-any-return]
-
-    def stderr(self) -> str:
-        self.close()
-        assert self.process.stderr is not None
-        return self.process.stderr.read()
-
-    def close(self) -> int:
-        if self.process.poll() is None:
-            assert self.process.stdin is not None
-            self.process.stdin.close()
-            self.process.wait(30)
-        return self.process.returncode
 
 
 def test_a_person_teaches_and_recognises_scenes_on_live_detections(tmp_path: Path) -> None:
