@@ -184,10 +184,11 @@ def _address(hex_address: str) -> str:
     host, port = hex_address.split(":")
     raw = bytes.fromhex(host)
     if len(raw) == 4:
-        ip = ipaddress.IPv4Address(raw[::-1])
-    else:
-        ip = ipaddress.IPv6Address(b"".join(raw[i : i + 4][::-1] for i in range(0, 16, 4)))
-    return f"{ip}:{int(port, 16)}"
+        return f"{ipaddress.IPv4Address(raw[::-1])}:{int(port, 16)}"
+    words = b"".join(raw[i : i + 4][::-1] for i in range(0, 16, 4))
+    ip = ipaddress.IPv6Address(words)
+    shown = str(ip.ipv4_mapped) if ip.ipv4_mapped else str(ip)
+    return f"{shown}:{int(port, 16)}"
 
 
 TCP_LISTEN = "0A"

@@ -7,6 +7,8 @@ Expected positions come from the axis conventions written out by hand (REP 103 b
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 import pytest
@@ -14,13 +16,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scenechat.grounding import DEFAULT_SYNONYMS, FrameError, ground
 from scenechat.grounding import ros_messages as rm
-from scenechat.grounding.detections import frame_from_detections
+from scenechat.grounding.detections import MappedFrame, frame_from_detections
 from scenechat.grounding.ros_messages import Detected
 
 from tests.ros_support import DETECTIONS, DETECTIONS_HASH, STRING_HASH
 
 
-def mapped(detected: list[Detected], *, frame_id: str = "base_link"):  # type: ignore[no-untyped-def]
+def mapped(detected: list[Detected], *, frame_id: str = "base_link") -> MappedFrame:
     raw = rm.encode(rm.detections_message(detected, frame_id=frame_id), DETECTIONS)
     message = rm.decode(raw, DETECTIONS, source="test")
     return frame_from_detections(message, source="test", synonyms=DEFAULT_SYNONYMS)
@@ -136,12 +138,15 @@ tables = st.lists(
 )
 
 
-def _relations(result):  # type: ignore[no-untyped-def]
+Relations = tuple[tuple[str, ...], tuple[Any, ...], Mapping[str, float]]
+
+
+def _relations(result: MappedFrame) -> Relations:
     grounded = ground(result.frame)
     return grounded.relation_words, grounded.relation_degrees, grounded.individual
 
 
-def _same(first, second) -> None:  # type: ignore[no-untyped-def]
+def _same(first: Relations, second: Relations) -> None:
     words_a, degrees_a, individual_a = first
     words_b, degrees_b, individual_b = second
     assert words_a == words_b
@@ -160,9 +165,9 @@ def test_a_translation_of_the_robot_changes_no_relation(table, shift) -> None:  
         Detected(
             d.id,
             d.hypotheses,
-            tuple(p + t for p, t in zip(d.centre_m, shift, strict=True)),
+            (d.centre_m[0] + shift[0], d.centre_m[1] + shift[1], d.centre_m[2] + shift[2]),
             d.size_m,
-        )  # type: ignore[arg-type]
+        )
         for d in here
     ]
     _same(_relations(mapped(here)), _relations(mapped(moved)))

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import struct
+from collections.abc import Callable
 
 import pytest
 from scenechat.grounding import DEFAULT_SYNONYMS, MiddlewareError
@@ -111,7 +112,9 @@ def test_newest_frame_wins_and_replaced_frames_are_counted() -> None:
         finally:
             frames.close()
     assert frame is not None
-    assert {o.id: o.position_in_table_m for o in frame.objects}["D"][0] == pytest.approx(-0.30)
+    assert {o.id: o.position_in_table_m for o in frame.objects}["D"] == pytest.approx(
+        (-0.30, 0.42, 0.02)
+    )
     assert frames.slot.dropped == 5
 
 
@@ -138,7 +141,7 @@ def _duplicate_ids() -> bytes:
     return table([("B", "book", 1.0, (0.4, 0.0, 0.0)), ("B", "cup", 1.0, (0.4, 0.3, 0.0))])
 
 
-BAD_MESSAGES = {
+BAD_MESSAGES: dict[str, tuple[Callable[[], bytes], str]] = {
     "malformed CDR": (lambda: b"\x00\x01\x00\x00\xff\xff\xff", "do not decode as"),
     "truncated CDR": (lambda: table(BOOK_AND_CUP_RIGHT)[:40], "do not decode as"),
     "not CDR at all": (lambda: b"hello", "not CDR"),

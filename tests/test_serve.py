@@ -1,0 +1,172 @@
+"""`scenechat serve` driven over ROS 2 topics by another process, as a speech recogniser would.
+
+The test is the robot: a Zenoh router on a loopback port, a detector publishing the table, a
+client publishing utterances (std_msgs/String, CDR) and listening for replies and turns.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+import zenoh
+from scenechat.grounding import ros_messages as rm
+from zenoh.ext import Int64, UInt8, z_deserialize
+
+from tests.conftest import SCENECHAT, scenechat
+from tests.ros_support import (
+    BOOK_AND_CUP_RIGHT,
+    STRING_HASH,
+    Detector,
+    Robot,
+    rmw_key,
+    router,
+    table,
+    wait_until,
+)
+
+STRING_DDS = "std_msgs::msg::dds_::String_"
+
+
+class Listener:
+    """Every sample on a key expression: (key, text, attachment bytes or None)."""
+
+    def __init__(self, session: Any, key: str) -> None:
+        self.samples: list[tuple[str, str, bytes | None]] = []
+        self._lock = threading.Lock()
+        self._subscriber = session.declare_subscriber(key, self._on)
+
+    def _on(self, sample: Any) -> None:
+        text = rm.decode(bytes(sample.payload.to_bytes()), rm.STRING_TYPE, source="test").data
+        attachment = None if sample.attachment is None else bytes(sample.attachment.to_bytes())
+        with self._lock:
+            self.samples.append((str(sample.key_expr), str(text), attachment))
+
+
+def start_serve(endpoint: str, memory: Path, *extra: str) -> subprocess.Popen[str]:
+    process = subprocess.Popen(
+        [str(SCENECHAT), "serve", "--json", "--zenoh-connect", endpoint, "--memory", str(memory),
+         "--no-record", "--percepts", "ros2:/detections", *extra],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    assert process.stderr is not None
+    ready = process.stderr.readline()
+    assert "serving at" in ready, ready + process.stderr.read()
+    return process
+
+
+def utterance(robot: Robot, key: str, text: str) -> None:
+    robot.put(key, rm.encode(rm.string_message(text), rm.STRING_TYPE))
+
+
+def stop(process: subprocess.Popen[str], number: int) -> tuple[int, str, str]:
+    process.send_signal(number)
+    out, err = process.communicate(timeout=30)
+    return process.returncode, out, err
+
+
+def learned_scenes(memory: Path) -> list[str]:
+    result = scenechat("chat", "--json", "--memory", str(memory), "--no-record", stdin="list\n")
+    return list(json.loads(result.stdout)["scenes"])
+
+
+@pytest.mark.parametrize("number", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_serve_answers_utterances_on_topics_in_rmw_zenohs_form(tmp_path: Path, number: int) -> None:
+    memory = tmp_path / "memory.db"
+    utterance_key = f"0/scenechat/utterance/{STRING_DDS}/{STRING_HASH}"
+    with router() as (robot, endpoint):
+        replies = Listener(robot.session, "0/scenechat/reply/*/*")
+        turns = Listener(robot.session, "0/scenechat/turn/*/*")
+        serve = start_serve(endpoint, memory)
+        detector = Detector(robot, key=rmw_key(), raw=table(BOOK_AND_CUP_RIGHT), rate_hz=30.0)
+        try:
+            before_ns = time.time_ns()
+            utterance(robot, utterance_key, "this is tidy")
+            utterance(robot, utterance_key, "what scene is this")
+            assert wait_until(lambda: len(turns.samples) == 2, 30.0), serve.stderr
+            utterance(robot, utterance_key, "list")
+            time.sleep(0.05)
+            status, out, err = stop(serve, number)  # with "list" just heard or under way
+        finally:
+            detector.stop()
+            if serve.poll() is None:
+                serve.kill()
+    assert status == 0, err
+    assert "Traceback" not in err
+    assert "stopped; what was learned is in the memory" in err
+    keys = {key for key, _, _ in replies.samples}
+    assert keys == {f"0/scenechat/reply/{STRING_DDS}/{STRING_HASH}"}
+    texts = [text for _, text, _ in replies.samples]
+    assert "learned 'tidy'" in texts[0]
+    assert "tidy" in texts[1]
+    first, second = (json.loads(text) for _, text, _ in turns.samples[:2])
+    assert (first["turn"], first["intent"], first["learned"]) == (1, "teach", "tidy")
+    assert second["matches"][0] == {"name": "tidy", "degree": 1.0}
+    # stdout carries the same JSON turns as the topic
+    assert [json.loads(line)["user"] for line in out.splitlines()][:2] == [
+        "this is tidy",
+        "what scene is this",
+    ]
+    # rmw_zenoh's attachment: sequence number from 1, source timestamp (ns), 16-byte GID
+    decoded = [
+        z_deserialize(tuple[Int64, Int64, list[UInt8]], zenoh.ZBytes(a))
+        for _, _, a in replies.samples
+        if a is not None
+    ]
+    assert len(decoded) == len(replies.samples)
+    assert [int(seq) for seq, _, _ in decoded] == list(range(1, len(decoded) + 1))
+    assert all(before_ns <= int(stamp) <= time.time_ns() for _, stamp, _ in decoded)
+    gids = {bytes(int(b) for b in gid) for _, _, gid in decoded}
+    assert len(gids) == 1
+    assert len(next(iter(gids))) == 16
+    assert "tidy" in learned_scenes(memory)
+
+
+def test_serve_in_the_bridge_form_hears_and_answers_on_plain_topic_keys(tmp_path: Path) -> None:
+    memory = tmp_path / "memory.db"
+    with router() as (robot, endpoint):
+        replies = Listener(robot.session, "scenechat/reply")
+        turns = Listener(robot.session, "scenechat/turn")
+        serve = start_serve(endpoint, memory, "--ros-bridge", "ros2dds")
+        detector = Detector(robot, key="detections", raw=table(BOOK_AND_CUP_RIGHT))
+        try:
+            utterance(robot, "scenechat/utterance", "what do you see")
+            robot.put("scenechat/utterance", b"\x00\x01\x00\x00\xff")  # not a String
+            utterance(robot, "scenechat/utterance", "help")
+            assert wait_until(lambda: len(turns.samples) == 2, 30.0)
+            status, _, err = stop(serve, signal.SIGTERM)
+        finally:
+            detector.stop()
+            if serve.poll() is None:
+                serve.kill()
+    assert status == 0
+    assert [key for key, _, _ in replies.samples] == ["scenechat/reply", "scenechat/reply"]
+    assert all(attachment is None for _, _, attachment in replies.samples)
+    assert "I see 2 objects" in replies.samples[0][1]
+    assert [json.loads(t)["intent"] for _, t, _ in turns.samples] == ["describe", "help"]
+    assert err.count("that utterance is skipped") == 1
+
+
+def test_a_stop_signal_lets_the_turn_in_progress_finish_and_answer(tmp_path: Path) -> None:
+    utterance_key = f"0/scenechat/utterance/{STRING_DDS}/{STRING_HASH}"
+    with router() as (robot, endpoint):
+        turns = Listener(robot.session, "0/scenechat/turn/*/*")
+        # no detector: the turn waits 1.5 s for a first frame, and the signal comes meanwhile
+        serve = start_serve(endpoint, tmp_path / "memory.db", "--percepts-wait", "1.5")
+        try:
+            utterance(robot, utterance_key, "what scene is this")
+            time.sleep(0.5)
+            status, _, err = stop(serve, signal.SIGTERM)
+        finally:
+            if serve.poll() is None:
+                serve.kill()
+    assert status == 0, err
+    (turn,) = [json.loads(text) for _, text, _ in turns.samples]
+    assert turn["intent"] == "error"
+    assert "no percepts have come from /detections" in turn["error"]
