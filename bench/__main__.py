@@ -19,7 +19,7 @@ def main() -> int:
     parser.add_argument(
         "--only",
         nargs="+",
-        choices=["scale", "m1", "reference", "recording", "latency", "session"],
+        choices=["scale", "m1", "reference", "recording", "latency", "session", "ros"],
         help="run only these groups",
     )
     parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
@@ -58,6 +58,10 @@ def main() -> int:
         report["session"] = session.run(turns=turns)
         report["session_few_plots"] = session.run(turns=turns, degree_plots=20)
         report["session_all_plots"] = session.run(turns=turns, degree_plots=1000)
+    if "ros" in groups:
+        from bench import ros  # noqa: PLC0415 - needs the optional ros extra
+
+        report["ros"] = ros.run(quick=options.quick)
     if options.json:
         Path(options.json).write_text(
             json.dumps(report, indent=2, default=_plain), encoding="utf-8"

@@ -42,3 +42,15 @@ def test_a_long_session_reports_each_window_of_turns() -> None:
     assert [r["turns"] for r in rows] == [12, 24]
     assert rows[-1]["scenes"] >= 2
     assert rows[-1]["recording_mb"] > 0
+
+
+def test_ros_reports_decoding_and_the_end_to_end_delay() -> None:
+    pytest.importorskip("zenoh", reason="the 'ros' extra (eclipse-zenoh) is not installed")
+    from bench import ros  # noqa: PLC0415 - needs the optional ros extra
+
+    (row,) = ros.run_decoding([5], scenes=10)
+    assert row["detections"] == 5
+    assert row["decode_map_ground_ms"] > 0.0
+    report = ros.run_end_to_end(seconds=0.5, count=5)
+    assert report["published"] >= 10
+    assert report["handled"] == report["published"]  # every message handled, none queued
