@@ -68,13 +68,13 @@ def message(table: str, *, optical: bool) -> Any:
     return ros_messages.detections_message(detected, frame_id=frame_id, stamp_ns=time.time_ns())
 
 
-def session(connect: str | None) -> Any:
-    """A router listening on loopback only, or a client of an existing router; never scouts."""
+def session(connect: str | None, listen: str) -> Any:
+    """A router listening on `listen`, or a client of an existing router; never scouts."""
     config: dict[str, object] = {
         "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": False}}
     }
     if connect is None:
-        config |= {"mode": "router", "listen": {"endpoints": [LOOPBACK]}}
+        config |= {"mode": "router", "listen": {"endpoints": [listen]}}
     else:
         config |= {
             "mode": "client",
@@ -92,6 +92,9 @@ def main() -> int:
     parser.add_argument("--rate", type=float, default=10.0, help="messages per second")
     parser.add_argument("--table", choices=sorted(TABLES), default="cup-right")
     parser.add_argument("--connect", metavar="ENDPOINT", help="publish through this router")
+    parser.add_argument(
+        "--listen", metavar="ENDPOINT", default=LOOPBACK, help=f"be the router here ({LOOPBACK})"
+    )
     parser.add_argument("--key-form", choices=("rmw_zenoh", "ros2dds"), default="rmw_zenoh")
     parser.add_argument("--optical", action="store_true", help="publish in an optical frame")
     parser.add_argument("--domain-id", type=int, default=0)
@@ -105,7 +108,7 @@ def main() -> int:
     )
     shown = {"table": options.table}
     stop = threading.Event()
-    with session(options.connect) as zenoh_session:
+    with session(options.connect, options.listen) as zenoh_session:
         publisher = zenoh_session.declare_publisher(key)
         print(f"detector: publishing {options.table!r} on {key} at {options.rate:g} Hz", flush=True)
         print(f"detector: type a table ({', '.join(TABLES)}) and Enter; Ctrl-D stops", flush=True)

@@ -12,7 +12,7 @@ import sys
 import time
 from pathlib import Path
 
-from tests.conftest import scenechat
+from tests.conftest import read_until, say, scenechat
 from tests.ros_support import (
     BOOK_AND_CUP_LEFT,
     BOOK_AND_CUP_RIGHT,
@@ -172,3 +172,35 @@ def test_without_the_ros_extra_the_ros_options_say_how_to_install_it() -> None:
         assert result.returncode == 2, (args, result.stderr)
         assert "pip install 'scenechat[ros]'" in result.stderr
         assert "Traceback" not in result.stderr
+
+
+def test_the_example_detector_drives_a_chat() -> None:
+    """examples/detector.py as the README's two terminals use it (on a free loopback port)."""
+    from tests.conftest import EXAMPLES  # noqa: PLC0415
+
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    detector = subprocess.Popen(
+        [sys.executable, str(EXAMPLES / "detector.py"), "--listen", endpoint, "--rate", "30"],
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert detector.stdout is not None
+        assert "publishing 'cup-right'" in detector.stdout.readline()
+        chat = Chat("--percepts", "ros2:/detections", "--zenoh-connect", endpoint,
+                    "--memory", ":memory:", "--no-record")  # fmt: skip
+        try:
+            seen = chat.turn("what do you see")
+            say(detector, "cup-left\n")
+            assert "now publishing 'cup-left'" in read_until(detector, "cup-left'")
+            time.sleep(0.3)
+            moved = chat.turn("what do you see")
+        finally:
+            chat.close()
+    finally:
+        detector.stdin.close()  # type: ignore[union-attr]
+        detector.wait(10)
+    assert "book1" in seen["reply"]
+    assert "mug1" in seen["reply"]
+    assert "hasCupRight" in seen["scene"]
+    assert "hasCupLeft" in moved["scene"]
+    assert detector.returncode == 0
