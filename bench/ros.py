@@ -21,6 +21,9 @@ import time
 from typing import Any
 
 import numpy as np
+
+from bench import workload
+from bench.timing import median_ms, percentile, print_table
 from scenechat.dialogue import DialogueManager
 from scenechat.grounding import DEFAULT_SYNONYMS, Frame, ground
 from scenechat.grounding import ros_messages as rm
@@ -28,9 +31,6 @@ from scenechat.grounding.detections import frame_from_detections
 from scenechat.grounding.newest import NewestFrame
 from scenechat.grounding.zenoh_source import ZenohFrameSource, rmw_zenoh_key
 from scenechat.memory import IN_MEMORY, SceneMemory
-
-from bench import workload
-from bench.timing import median_ms, percentile, print_table
 
 GOAL_MS = 5.0
 RATE_HZ = 30.0

@@ -24,6 +24,7 @@ import time
 from typing import Any
 
 import zenoh
+
 from scenechat.grounding import ros_messages
 from scenechat.grounding.zenoh_source import bridge_key, rmw_zenoh_key
 

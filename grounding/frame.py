@@ -1,4 +1,4 @@
-"""The percept frame of INTERFACES.md, validated once at the boundary.
+"""The percept frame of docs/interfaces.md, validated once at the boundary.
 
 Everything below this module trusts a `Frame`: ids are unique, degrees lie in [0, 1], numbers are
 finite, relation words are known. Every refusal is a single `FrameError` whose message names the
@@ -11,7 +11,7 @@ import json
 import math
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from scenechat.grounding.errors import FrameError
@@ -73,9 +73,27 @@ class Frame:
     observer_yaw_rad: float = 0.0
     """Whose left and right: 0 is the robot's view; pi is someone facing it across the table.
     From `observer.yaw_deg`, or from `observer.position` (facing the objects' centre)."""
+    editable: bool = False
+    """Whether the dialogue may change these percepts (the demo table): a property of where
+    they came from, never of what the source is called."""
 
     def object_ids(self) -> tuple[str, ...]:
         return tuple(o.id for o in self.objects)
+
+
+ROW_SPACING_M = 0.25
+
+
+def laid_out(frame: Frame) -> tuple[PerceivedObject, ...]:
+    """The objects with positions: those a relations-only frame gives none are laid out in a
+    row along +x, 25 cm apart, 40 cm in front of the robot (for drawing and editing only; the
+    given relations stay what the frame says)."""
+    return tuple(
+        o
+        if o.position_in_table_m is not None
+        else replace(o, position_in_table_m=(ROW_SPACING_M * i, 0.4, 0.05))
+        for i, o in enumerate(frame.objects)
+    )
 
 
 def load_frame(path: Path) -> Frame:
@@ -99,20 +117,19 @@ def parse_frame_text(text: str, *, source: str) -> Frame:
     if not text.strip():
         raise FrameError(f"frame {source}: is empty; expected a JSON object with 'objects'")
     try:
-        data = json.loads(text, parse_constant=_refuse_constant)
+        data = json.loads(text)  # NaN and Infinity decode to floats, which parse_frame refuses
     except json.JSONDecodeError as error:
         raise FrameError(
             f"frame {source}: not valid JSON ({error.msg} at line {error.lineno}, "
             f"column {error.colno}); expected an object with 'objects'"
         ) from None
-    except ValueError as error:
-        raise FrameError(f"frame {source}: {error}") from None
     return parse_frame(data, source=source)
 
 
 def parse_frame(data: object, *, source: str) -> Frame:
     """A frame from decoded JSON, checked field by field."""
     where = _Where(source)
+    _refuse_non_finite(data, where)
     if not isinstance(data, Mapping):
         raise where.error("", "a JSON object with 'objects'", data)
     _check_keys(data, _FRAME_KEYS, where, "")
@@ -176,8 +193,23 @@ def _facing(standing: Vector3, objects: tuple[PerceivedObject, ...], where: _Whe
     return math.atan2(0.0 - forward_x, forward_y)  # 0.0 - x: no -0.0, so facing -y is pi
 
 
-def _refuse_constant(name: str) -> float:
-    raise ValueError(f"{name} is not a number a frame may hold; use a finite number")
+def _refuse_non_finite(data: object, where: _Where) -> None:
+    """NaN or an infinity anywhere is refused first, naming its place, whether the frame came
+    as text or decoded: both give the same verdict. A loop, not recursion: any depth is safe."""
+    stack: list[tuple[object, str]] = [(data, "")]
+    while stack:
+        value, field = stack.pop()
+        if isinstance(value, float) and not math.isfinite(value):
+            spelled = "NaN" if math.isnan(value) else "Infinity" if value > 0 else "-Infinity"
+            place = f" (at {field})" if field else ""
+            raise FrameError(
+                f"frame {where.source}: {spelled} is not a number a frame may hold{place}; "
+                "use a finite number"
+            )
+        if isinstance(value, Mapping):
+            stack.extend((v, f"{field}.{k}" if field else str(k)) for k, v in value.items())
+        elif isinstance(value, list | tuple):
+            stack.extend((v, f"{field}[{i}]") for i, v in enumerate(value))
 
 
 class _Where:

@@ -18,6 +18,7 @@ from importlib import resources
 from typing import TYPE_CHECKING, Any
 
 import numpy
+
 from scenechat.grounding.errors import FrameError, RosExtraMissingError
 
 if TYPE_CHECKING:

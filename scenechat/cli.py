@@ -1,4 +1,4 @@
-"""The `scenechat` command line (INTERFACES.md, "Command line").
+"""The `scenechat` command line (docs/interfaces.md, "Command line").
 
     scenechat [chat] [options]       talk to the robot (the embedded demo table by default)
     scenechat run SCRIPT... [opts]   play dialogue scripts; exit 0 only if every expectation held
@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import importlib.metadata
-import json
 import os
 import sys
 from collections.abc import Sequence
@@ -154,7 +153,7 @@ def _terminal() -> TextIO:
 
 def _print_turn(turn: Turn, *, as_json: bool) -> None:
     if as_json:
-        print(json.dumps(turn.to_json(), ensure_ascii=False), flush=True)
+        print(turn.json_line(), flush=True)
     else:
         print(f"you> {turn.user}\nrobot: {turn.reply}", flush=True)
 
@@ -162,7 +161,7 @@ def _print_turn(turn: Turn, *, as_json: bool) -> None:
 def _report(result: ScriptResult) -> int:
     for failure in result.failures:
         print(f"FAILED {failure.message()}", file=sys.stderr)
-    held = result.expectations - len(result.failures)
+    held = result.expectations - sum(not f.internal for f in result.failures)
     print(
         f"{result.script}: {len(result.turns)} turns, {held} of {result.expectations} "
         "expectations held",

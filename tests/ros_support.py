@@ -22,8 +22,7 @@ pytest.importorskip("rosbags", reason="the 'ros' extra (rosbags) is not installe
 
 from scenechat.grounding import ros_messages  # noqa: E402
 from scenechat.grounding.ros_messages import Detected  # noqa: E402
-
-from tests.conftest import read_until, say, start_scenechat  # noqa: E402
+from tests.helpers import read_until, say, start_scenechat  # noqa: E402
 
 DETECTIONS = ros_messages.DETECTIONS_TYPE
 DETECTIONS_HASH = "RIHS01_793f5eab9595ac1c0da07873cc859db42eae51f0ee76056db8562515d830e018"

@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from scenechat.grounding import DEFAULT_SYNONYMS, FrameError, ground
 from scenechat.grounding import ros_messages as rm
 from scenechat.grounding.detections import MappedFrame, frame_from_detections
 from scenechat.grounding.ros_messages import Detected
-
 from tests.ros_support import DETECTIONS, DETECTIONS_HASH, STRING_HASH
 
 
@@ -107,7 +107,9 @@ def test_a_zero_size_box_gets_the_default_size_with_a_note() -> None:
 
 
 def test_nan_in_a_pose_is_refused_naming_the_field() -> None:
-    with pytest.raises(FrameError, match=r"objects\[0\]\.position"):
+    # body x is the table's y: the NaN is at position[1] of the frame
+    expected = r"NaN is not a number a frame may hold \(at objects\[0\]\.position\[1\]\)"
+    with pytest.raises(FrameError, match=expected):
         mapped([Detected("B", (("book", 1.0),), (math.nan, 0.0, 0.0))])
 
 

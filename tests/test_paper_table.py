@@ -1,9 +1,10 @@
-"""The paper's Table 1 and hierarchy, checked against SEMANTICS.md's hand-derived numbers."""
+"""The paper's Table 1 and hierarchy, checked against docs/semantics.md's hand-derived numbers."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from scenechat.reasoner import (
     ClassTable,
     SceneIndividual,

@@ -7,11 +7,11 @@ import time
 from pathlib import Path
 
 import pytest
+
 from scenechat.grounding import DEFAULT_SYNONYMS, FrameError, MiddlewareError
 from scenechat.grounding import ros_messages as rm
 from scenechat.grounding.bag_source import bag_frame, is_bag, read_detections
-
-from tests.conftest import scenechat
+from tests.helpers import scenechat
 from tests.ros_support import BOOK_AND_CUP_LEFT, BOOK_AND_CUP_RIGHT, Chat, table, write_bag
 
 SECOND = 1_000_000_000

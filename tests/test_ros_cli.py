@@ -12,7 +12,7 @@ import sys
 import time
 from pathlib import Path
 
-from tests.conftest import read_until, say, scenechat
+from tests.helpers import read_until, say, scenechat
 from tests.ros_support import (
     BOOK_AND_CUP_LEFT,
     BOOK_AND_CUP_RIGHT,
@@ -176,7 +176,7 @@ def test_without_the_ros_extra_the_ros_options_say_how_to_install_it() -> None:
 
 def test_the_example_detector_drives_a_chat() -> None:
     """examples/detector.py as the README's two terminals use it (on a free loopback port)."""
-    from tests.conftest import EXAMPLES  # noqa: PLC0415
+    from tests.helpers import EXAMPLES  # noqa: PLC0415
 
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     detector = subprocess.Popen(

@@ -11,10 +11,10 @@ import struct
 from collections.abc import Callable
 
 import pytest
+
 from scenechat.grounding import DEFAULT_SYNONYMS, MiddlewareError
 from scenechat.grounding import ros_messages as rm
 from scenechat.grounding.zenoh_source import ZenohFrameSource, client_config
-
 from tests.ros_support import (
     BOOK_AND_CUP_LEFT,
     BOOK_AND_CUP_RIGHT,

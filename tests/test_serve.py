@@ -16,10 +16,10 @@ from typing import Any
 
 import pytest
 import zenoh
-from scenechat.grounding import ros_messages as rm
 from zenoh.ext import Int64, UInt8, z_deserialize
 
-from tests.conftest import SCENECHAT, scenechat
+from scenechat.grounding import ros_messages as rm
+from tests.helpers import SCENECHAT, scenechat
 from tests.ros_support import (
     BOOK_AND_CUP_RIGHT,
     STRING_HASH,
