@@ -220,6 +220,13 @@ class Percepts:
     def __exit__(self, *_: object) -> None:
         if self.stream is not None:
             self.stream.close()
+            skipped = getattr(self.stream, "skipped", 0)
+            if skipped:
+                report_percepts(
+                    f"{skipped} message{'s' if skipped != 1 else ''} from {self.stream.name}"
+                    f" {'were' if skipped != 1 else 'was'} skipped in all (each kind of problem"
+                    " was described once, above)"
+                )
 
 
 def _synonyms(option: str | None) -> dict[str, str]:

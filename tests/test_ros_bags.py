@@ -124,3 +124,4 @@ def test_a_bad_message_in_a_bag_is_skipped_and_the_replay_goes_on(tmp_path: Path
     assert result.returncode == 0
     assert "hasCupRight" in json.loads(result.stdout)["scene"]
     assert result.stderr.count("skipped, the percepts stay as they were") == 1
+    assert f"1 message from {bag} was skipped in all" in result.stderr

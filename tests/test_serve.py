@@ -23,10 +23,12 @@ from tests.helpers import SCENECHAT, scenechat
 from tests.ros_support import (
     BOOK_AND_CUP_RIGHT,
     STRING_HASH,
+    TCP_LISTEN,
     Detector,
     Robot,
     rmw_key,
     router,
+    sockets_of,
     table,
     wait_until,
 )
@@ -140,6 +142,7 @@ def test_serve_in_the_bridge_form_hears_and_answers_on_plain_topic_keys(tmp_path
             robot.put("scenechat/utterance", b"\x00\x01\x00\x00\xff")  # not a String
             utterance(robot, "scenechat/utterance", "help")
             assert wait_until(lambda: len(turns.samples) == 2, 30.0)
+            held = sockets_of(serve.pid)
             status, _, err = stop(serve, signal.SIGTERM)
         finally:
             detector.stop()
@@ -151,6 +154,13 @@ def test_serve_in_the_bridge_form_hears_and_answers_on_plain_topic_keys(tmp_path
     assert "I see 2 objects" in replies.samples[0][1]
     assert [json.loads(t)["intent"] for _, t, _ in turns.samples] == ["describe", "help"]
     assert err.count("that utterance is skipped") == 1
+    # serve connects (percepts and topics) to the router on loopback; it never listens or scouts
+    port = endpoint.rsplit(":", 1)[1]
+    assert held
+    for protocol, local, remote, state in held:
+        assert protocol.startswith("tcp"), f"a {protocol} socket (scouting?): {local}"
+        assert state != TCP_LISTEN, f"a listening socket on {local}"
+        assert remote == f"127.0.0.1:{port}", remote
 
 
 def test_a_stop_signal_lets_the_turn_in_progress_finish_and_answer(tmp_path: Path) -> None:
