@@ -12,6 +12,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 from tests.helpers import read_until, say, scenechat
 from tests.ros_support import (
     BOOK_AND_CUP_LEFT,
@@ -204,3 +206,39 @@ def test_the_example_detector_drives_a_chat() -> None:
     assert "hasCupRight" in seen["scene"]
     assert "hasCupLeft" in moved["scene"]
     assert detector.returncode == 0
+
+
+def test_bad_messages_change_neither_the_percepts_nor_the_memory(tmp_path: Path) -> None:
+    memory = tmp_path / "memory.db"
+    wrong_type = "0/detections/std_msgs::msg::dds_::String_/RIHS01_x"
+    with router() as (robot, endpoint):
+        chat = Chat("--percepts", "ros2:/detections", "--zenoh-connect", endpoint,
+                    "--memory", str(memory), "--no-record")  # fmt: skip
+        try:
+            robot.put(rmw_key(), table(BOOK_AND_CUP_RIGHT))
+            assert chat.turn("this is tidy")["intent"] == "teach"
+            for _ in range(2):
+                robot.put("detections", b"\x00\x01\x00\x00\xff\xff")  # malformed CDR
+                robot.put(rmw_key(), table([("B", "book", 1.0, (float("nan"), 0.0, 0.0))]))
+                robot.put(rmw_key(), table([("B", "book", 1.0, (0.4, 0, 0))] * 2))  # same id
+                robot.put(wrong_type, b"\x00\x01\x00\x00\x03\x00\x00\x00hi\x00")
+            time.sleep(0.3)
+            recognised = chat.turn("what scene is this")
+            listed = chat.turn("what do you know")
+        finally:
+            errors = chat.stderr()
+    assert recognised["matches"] == [{"name": "tidy", "degree": 1.0}]  # the last good frame
+    assert listed["scenes"] == ["tidy"]
+    warnings = [line for line in errors.splitlines() if "skipped, the percepts stay" in line]
+    assert len(warnings) == 4, errors  # one per kind of problem, each said once
+    assert "8 messages from ros2:/detections were skipped in all" in errors
+    assert "Traceback" not in errors
+
+
+def test_the_domain_defaults_to_ros_domain_id(monkeypatch: pytest.MonkeyPatch) -> None:
+    from scenechat.grounding.zenoh_source import domain_id_from_env  # noqa: PLC0415
+
+    monkeypatch.setenv("ROS_DOMAIN_ID", "42")
+    assert domain_id_from_env() == 42
+    monkeypatch.delenv("ROS_DOMAIN_ID")
+    assert domain_id_from_env() == 0
