@@ -195,10 +195,22 @@ def _facing(standing: Vector3, objects: tuple[PerceivedObject, ...], where: _Whe
 
 def _refuse_non_finite(data: object, where: _Where) -> None:
     """NaN or an infinity anywhere is refused first, naming its place, whether the frame came
-    as text or decoded: both give the same verdict. A loop, not recursion: any depth is safe."""
+    as text or decoded: both give the same verdict. The C encoder checks the common case; only
+    a frame it refuses is walked (a loop, not recursion, so any depth and any cycle is safe)."""
+    try:
+        json.dumps(data, allow_nan=False)
+    except (TypeError, ValueError, RecursionError):
+        pass  # a non-finite number, or something the field checks will name: look closer
+    else:
+        return
+    seen: set[int] = set()
     stack: list[tuple[object, str]] = [(data, "")]
     while stack:
         value, field = stack.pop()
+        if isinstance(value, Mapping | list | tuple):
+            if id(value) in seen:
+                continue
+            seen.add(id(value))
         if isinstance(value, float) and not math.isfinite(value):
             spelled = "NaN" if math.isnan(value) else "Infinity" if value > 0 else "-Infinity"
             place = f" (at {field})" if field else ""
