@@ -109,7 +109,14 @@ def main() -> int:
     )
     shown = {"table": options.table}
     stop = threading.Event()
-    with session(options.connect, options.listen) as zenoh_session:
+    try:
+        opened = session(options.connect, options.listen)
+    except zenoh.ZError as error:
+        where = options.connect or options.listen
+        print(f"detector: cannot open Zenoh at {where} ({str(error).splitlines()[0][:100]});"
+              " if a router already listens there, pass --connect it", file=sys.stderr)  # fmt: skip
+        return 2
+    with opened as zenoh_session:
         publisher = zenoh_session.declare_publisher(key)
         print(f"detector: publishing {options.table!r} on {key} at {options.rate:g} Hz", flush=True)
         print(f"detector: type a table ({', '.join(TABLES)}) and Enter; Ctrl-D stops", flush=True)
