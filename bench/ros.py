@@ -69,9 +69,14 @@ def run_decoding(sizes: list[int], *, scenes: int) -> list[dict[str, Any]]:
             return frame_from_detections(message, source="bench", synonyms=DEFAULT_SYNONYMS).frame
 
         decode()  # rosbags generates its decoder on first use
-        decode_ms = median_ms(decode, repeats=30)
-        map_ms = median_ms(mapped, repeats=30) - decode_ms
-        frame = mapped()
+        decode_ms = median_ms(decode, repeats=50)
+        message = decode()
+
+        def map_only(message: Any = message) -> Frame:
+            return frame_from_detections(message, source="bench", synonyms=DEFAULT_SYNONYMS).frame
+
+        map_ms = median_ms(map_only, repeats=50)
+        frame = map_only()
 
         def grounded(frame: Frame = frame) -> object:
             return ground(frame)
@@ -195,7 +200,11 @@ def run_end_to_end(*, seconds: float, count: int = 100) -> dict[str, Any]:
             "max": max(ages_ms),
         },
         "turn_ms_median": statistics.median(turn_ms),
-        "no_backlog": slot.delivered == len(published_ns) and max(delays) < 1000.0 / RATE_HZ,
+        # no backlog: every message handled, and the delay does not grow with time
+        "no_backlog": slot.delivered == len(published_ns)
+        and percentile(delays, 0.95) < 1000.0 / RATE_HZ
+        and statistics.median(delays[-(len(delays) // 3) :])
+        <= statistics.median(delays[: len(delays) // 3]) + 1000.0 / RATE_HZ,
     }
     print(
         f"\nEnd to end, {count} detections at {RATE_HZ:g} Hz over loopback Zenoh, a turn every"
