@@ -45,6 +45,10 @@ Observer = Callable[[TurnEvent], None]
 Handler = Callable[[Context, str, Request], Turn]
 CONFIRM_WHEN_GUESSED = frozenset({"teach", "forget", "rename", "undo", "yes", "no", "quit"})
 """Intents that change memory or end the chat: never acted on from a typo-corrected guess."""
+NEEDS_NO_PERCEPTS = frozenset(
+    {"help", "quit", "unknown", "out_of_domain", "list", "yes", "no", "undo", "rename", "forget"}
+)
+"""Intents answered from the memory alone: they never wait for a live source's first frame."""
 
 
 def _help(ctx: Context, utterance: str, _: Request) -> Turn:
@@ -152,9 +156,13 @@ class DialogueManager:
         frame: Frame | None = None,
         feed: Callable[[], Frame | None] | None = None,
         synonyms: Mapping[str, str] = DEFAULT_SYNONYMS,
+        first_frame: Callable[[], Frame] | None = None,
     ) -> None:
         """`feed`, when given, is asked before every turn for newer percepts (a stream);
-        `synonyms` maps the words people say to type names (mug -> Cup)."""
+        `synonyms` maps the words people say to type names (mug -> Cup); `first_frame`, for a
+        live source that has sent nothing yet, waits for its first frame before an utterance
+        that needs percepts (or raises a ScenechatError that becomes the turn's error)."""
+        self._first_frame = first_frame
         world = ground(frame if frame is not None else demo_frame())
         self.context = Context(
             memory, world=world, synonyms=synonyms, answer=self._answer, perform=self._perform
@@ -191,6 +199,7 @@ class DialogueManager:
         self.context.number += 1
         if self._feed is not None and (newer := self._feed()) is not None:
             self.set_frame(newer)
+            self._first_frame = None
         try:
             self.memory.refresh()  # another scenechat may have taught something meanwhile
             turn = self._answer(utterance)
@@ -238,6 +247,7 @@ class DialogueManager:
                 return answered
         if (asked := _unclear(ctx, utterance, reading)) is not None:
             return asked
+        self._wait_for_percepts(request)
         turn = HANDLERS[request.intent](ctx, utterance, request)
         if request.corrected is not None:
             reply = f"(I took that as \u201c{request.corrected}\u201d.) {turn.reply}"
@@ -246,8 +256,15 @@ class DialogueManager:
 
     def _perform(self, utterance: str, request: Request) -> Turn:
         """A reading the person chose or confirmed, carried out as read."""
+        self._wait_for_percepts(request)
         turn = HANDLERS[request.intent](self.context, utterance, request)
         return replace(turn, understood={**request.understood(), "confidence": 1.0})
+
+    def _wait_for_percepts(self, request: Request) -> None:
+        """Before the first request that needs them, the live source's first frame."""
+        if self._first_frame is not None and request.intent not in NEEDS_NO_PERCEPTS:
+            self.set_frame(self._first_frame())
+            self._first_frame = None
 
     def _internal_error(self, utterance: str, error: Exception) -> Turn:
         message = f"an internal error stopped me ({type(error).__name__}: {error})"

@@ -177,8 +177,17 @@ def _unmarked(marked: str) -> str:
     return example(marked).text
 
 
-@cache
+_BUILDING = threading.Lock()
+
+
 def model() -> IntentModel:
+    """The intent model, built once (a second caller waits for the first to finish)."""
+    with _BUILDING:
+        return _built_model()
+
+
+@cache
+def _built_model() -> IntentModel:
     pairs = [
         (text, form.intent)
         for form in forms()
@@ -209,7 +218,12 @@ def language() -> frozenset[str]:
 
 
 def warm_up() -> threading.Thread:
-    """Build the model on a background thread, so the first utterance need not wait for it."""
-    worker = threading.Thread(target=lambda: (model(), language()), daemon=True)
+    """Build the model and the templates on a background thread while the person reads the
+    first prompt, so that neither the prompt nor (usually) the first utterance waits."""
+    from scenechat.dialogue.slot_reading import templates  # noqa: PLC0415 - same layer, later
+
+    worker = threading.Thread(
+        target=lambda: (model(), language(), templates()), name="scenechat-language", daemon=True
+    )
     worker.start()
     return worker

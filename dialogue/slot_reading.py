@@ -10,6 +10,7 @@ directions, numbers) are read as their vocabulary's values.
 from __future__ import annotations
 
 import re
+import threading
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cache
@@ -154,9 +155,17 @@ def _template(form: Form, marked: str) -> Template | None:
     return Template(form, re.compile("".join(pieces)), literal, frozenset(needs))
 
 
-@cache
+_COMPILING = threading.Lock()
+
+
 def templates() -> dict[str, tuple[Template, ...]]:
-    """Every intent's templates, the most specific first, each pattern once."""
+    """Every intent's templates, the most specific first (compiled once, by one thread)."""
+    with _COMPILING:
+        return _compiled()
+
+
+@cache
+def _compiled() -> dict[str, tuple[Template, ...]]:
     found: dict[str, Template] = {}
     for form in forms():
         for example in form.examples:

@@ -117,20 +117,19 @@ def parse_frame_text(text: str, *, source: str) -> Frame:
     if not text.strip():
         raise FrameError(f"frame {source}: is empty; expected a JSON object with 'objects'")
     try:
-        data = json.loads(text, parse_constant=_refuse_constant)
+        data = json.loads(text)  # NaN and Infinity decode to floats, which parse_frame refuses
     except json.JSONDecodeError as error:
         raise FrameError(
             f"frame {source}: not valid JSON ({error.msg} at line {error.lineno}, "
             f"column {error.colno}); expected an object with 'objects'"
         ) from None
-    except ValueError as error:
-        raise FrameError(f"frame {source}: {error}") from None
     return parse_frame(data, source=source)
 
 
 def parse_frame(data: object, *, source: str) -> Frame:
     """A frame from decoded JSON, checked field by field."""
     where = _Where(source)
+    _refuse_non_finite(data, where)
     if not isinstance(data, Mapping):
         raise where.error("", "a JSON object with 'objects'", data)
     _check_keys(data, _FRAME_KEYS, where, "")
@@ -194,8 +193,35 @@ def _facing(standing: Vector3, objects: tuple[PerceivedObject, ...], where: _Whe
     return math.atan2(0.0 - forward_x, forward_y)  # 0.0 - x: no -0.0, so facing -y is pi
 
 
-def _refuse_constant(name: str) -> float:
-    raise ValueError(f"{name} is not a number a frame may hold; use a finite number")
+def _refuse_non_finite(data: object, where: _Where) -> None:
+    """NaN or an infinity anywhere is refused first, naming its place, whether the frame came
+    as text or decoded: both give the same verdict. The C encoder checks the common case; only
+    a frame it refuses is walked (a loop, not recursion, so any depth and any cycle is safe)."""
+    try:
+        json.dumps(data, allow_nan=False)
+    except (TypeError, ValueError, RecursionError):
+        pass  # a non-finite number, or something the field checks will name: look closer
+    else:
+        return
+    seen: set[int] = set()
+    stack: list[tuple[object, str]] = [(data, "")]
+    while stack:
+        value, field = stack.pop()
+        if isinstance(value, Mapping | list | tuple):
+            if id(value) in seen:
+                continue
+            seen.add(id(value))
+        if isinstance(value, float) and not math.isfinite(value):
+            spelled = "NaN" if math.isnan(value) else "Infinity" if value > 0 else "-Infinity"
+            place = f" (at {field})" if field else ""
+            raise FrameError(
+                f"frame {where.source}: {spelled} is not a number a frame may hold{place}; "
+                "use a finite number"
+            )
+        if isinstance(value, Mapping):
+            stack.extend((v, f"{field}.{k}" if field else str(k)) for k, v in value.items())
+        elif isinstance(value, list | tuple):
+            stack.extend((v, f"{field}[{i}]") for i, v in enumerate(value))
 
 
 class _Where:
