@@ -11,6 +11,9 @@ recording on, as a person starts it.
 
 from __future__ import annotations
 
+import os
+import pty
+import select
 import statistics
 import subprocess
 import sys
@@ -53,6 +56,8 @@ TABLE_UTTERANCES = (
 )
 TARGET_MS = 100.0
 FIRST_PROMPT_TARGET_S = 1.5
+TERMINAL_PROMPT_TARGET_S = 0.5
+"""On a real terminal the first prompt should show within this (issue: people noticed 1 s)."""
 
 
 def run(*, scenes: int = 1000) -> dict[str, Any]:
@@ -89,6 +94,7 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
     worst = max(max(ms) for ms in by_intent.values())
     crowded = _crowded_table()
     first_prompt = _first_prompt_s()
+    on_terminal = _first_prompt_on_terminal_s()
     turns = sum(len(v) for v in by_intent.values())
     print_table(
         f"Turn latency at {len(memory)} learned scenes ({turns} turns; ms as each turn reports)",
@@ -97,7 +103,8 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
     )
     print(
         f"  slowest turn {worst:.2f} ms (target {TARGET_MS:.0f} ms); first prompt after "
-        f"{first_prompt:.2f} s (target {FIRST_PROMPT_TARGET_S} s)"
+        f"{first_prompt:.2f} s on a pipe, {on_terminal:.2f} s on a terminal (target "
+        f"{FIRST_PROMPT_TARGET_S} s; {TERMINAL_PROMPT_TARGET_S} s on a terminal)"
     )
     print_table(
         f"Table turns on {CROWDED_OBJECTS} objects from geometry (ms as each turn reports)",
@@ -113,7 +120,10 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
         "crowded_table": crowded,
         "slowest_turn_ms": worst,
         "first_prompt_s": first_prompt,
-        "targets_met": worst <= TARGET_MS and first_prompt <= FIRST_PROMPT_TARGET_S,
+        "first_prompt_on_terminal_s": on_terminal,
+        "targets_met": worst <= TARGET_MS
+        and first_prompt <= FIRST_PROMPT_TARGET_S
+        and on_terminal <= TERMINAL_PROMPT_TARGET_S,
     }
 
 
@@ -131,6 +141,35 @@ def _crowded_table() -> dict[str, dict[str, Any]]:
             "max_ms": max(ms),
         }
     return results
+
+
+def _first_prompt_on_terminal_s(*, runs: int = 3) -> float:
+    """Seconds from starting `scenechat` on a pseudo-terminal (prompt_toolkit's line editor,
+    the recording on) until its prompt shows; the median of `runs` starts."""
+    script = Path(sys.executable).with_name("scenechat")
+    samples = []
+    for _ in range(runs):
+        with tempfile.TemporaryDirectory() as home:
+            leader, follower = pty.openpty()
+            environment = {**os.environ, "SCENECHAT_HOME": home, "TERM": "xterm",
+                           "PROMPT_TOOLKIT_NO_CPR": "1"}  # fmt: skip
+            started = time.perf_counter()
+            process = subprocess.Popen(
+                [str(script), "--memory", ":memory:", "--record", f"{home}/s.rrd"],
+                stdin=follower, stdout=follower, stderr=follower, env=environment,
+                close_fds=True,
+            )  # fmt: skip
+            os.close(follower)
+            seen = b""
+            while b"you>" not in seen and time.perf_counter() - started < 30:
+                ready, _, _ = select.select([leader], [], [], 1.0)
+                if ready:
+                    seen += os.read(leader, 4096)
+            samples.append(time.perf_counter() - started)
+            os.write(leader, b"quit\r")
+            process.wait(timeout=60)
+            os.close(leader)
+    return statistics.median(samples)
 
 
 def _first_prompt_s() -> float:

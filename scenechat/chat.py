@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import TextIO
 
@@ -31,12 +32,14 @@ def chat(
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
     history: Path | None = None,
+    on_prompt: Callable[[], None] = lambda: None,
 ) -> int:
     """Talk until the person quits or input ends; returns the exit status.
 
     On a terminal the line editor is prompt_toolkit's (history in `history`, completion of
     phrases and scene names); otherwise lines are read plainly, and the prompt is still
-    printed unless the output is JSON.
+    printed unless the output is JSON. `on_prompt` is called once the first prompt shows
+    (on a terminal, once prompt_toolkit has drawn it): slow background work starts then.
     """
     source = stdin or sys.stdin
     out = stdout or sys.stdout
@@ -49,9 +52,12 @@ def chat(
             history=history,
             names=manager.memory.names,
             things=lambda: _things_on_the_table(manager),
+            on_shown=on_prompt,
         )
     if not as_json:
         print(greeting(manager, percepts=percepts), file=out, flush=True)
+    if terminal is None:
+        on_prompt()  # no line editor to draw: the prompt is printed at once
     while not manager.finished:
         line = terminal.read() if terminal else _read(source, out, show_prompt=not as_json)
         if line is None:

@@ -73,6 +73,7 @@ def _chat(options: argparse.Namespace) -> int:
             as_json=options.json,
             stdin=speech,
             history=paths.history(),
+            on_prompt=session.ready,
         )
 
 
@@ -80,6 +81,7 @@ def _run(options: argparse.Namespace) -> int:
     percepts = _percepts(options)
     failed = 0
     with percepts, Session(options, percepts) as session:
+        session.ready()
         for script in options.scripts:
             result = play(
                 session.manager,
@@ -99,6 +101,7 @@ def _serve(options: argparse.Namespace) -> int:
     percepts = _percepts(options)
     domain = options.ros_domain_id if options.ros_domain_id is not None else domain_id_from_env()
     with percepts, Session(options, percepts) as session:
+        session.ready()
         return serve(
             session.manager,
             endpoint=options.zenoh_connect or DEFAULT_ENDPOINT,

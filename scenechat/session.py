@@ -41,7 +41,6 @@ class Session:
     """The memory, the manager and the recorder of one command, closed in the right order."""
 
     def __init__(self, options: argparse.Namespace, percepts: Percepts) -> None:
-        warm_up()  # the language model builds while the memory opens and the prompt shows
         memory_path = options.memory or str(paths.default_memory())
         if options.memory is None:
             paths.default_memory().parent.mkdir(parents=True, exist_ok=True)
@@ -63,11 +62,24 @@ class Session:
             synonyms={**DEFAULT_SYNONYMS, **_synonyms(options.synonyms)},
             first_frame=percepts.first_frame,
         )
+        self._ready = False
         self.recorder = _recorder(options)
         if self.recorder is not None:
             if isinstance(percepts.stream, ZenohFrameSource | BagReplay):
                 self.recorder.frames_dropped = percepts.frames_dropped
             self.manager.observe(self.recorder)
+
+    def ready(self) -> None:
+        """Start the slow background work: the language model and the recording's rerun.
+
+        The chat on a terminal calls this once its prompt shows (started earlier, the threads
+        hold the interpreter while prompt_toolkit sets up, and the prompt comes a second late);
+        the other front ends at once. Until it is called, nothing is recorded."""
+        if not self._ready:
+            self._ready = True
+            warm_up()
+            if self.recorder is not None:
+                self.recorder.begin()
 
     def __enter__(self) -> Session:
         return self
@@ -88,6 +100,7 @@ def _recorder(options: argparse.Namespace) -> Recorder | None:
         connect_url=connect,
         arrows_above=options.arrows_above,
         degree_plots=options.degree_plots,
+        deferred=True,
     )
 
 

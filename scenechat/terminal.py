@@ -63,8 +63,11 @@ class TerminalInput:
         history: Path | None,
         names: Callable[[], Iterable[str]],
         things: Callable[[], Iterable[str]] = tuple,
+        on_shown: Callable[[], None] = lambda: None,
     ) -> None:
+        """`on_shown` is called once, when the first prompt has been drawn."""
         self._prompt = prompt
+        self._on_shown: Callable[[], None] | None = on_shown
         stored = None
         if history is not None:
             try:
@@ -78,11 +81,16 @@ class TerminalInput:
             complete_while_typing=False,
         )
 
+    def _shown(self) -> None:
+        if self._on_shown is not None:
+            shown, self._on_shown = self._on_shown, None
+            shown()
+
     def read(self) -> str | None:
         """The next line; None when the person ends the chat (Ctrl-D)."""
         while True:
             try:
-                return self._session.prompt(self._prompt)
+                return self._session.prompt(self._prompt, pre_run=self._shown)
             except KeyboardInterrupt:
                 continue  # Ctrl-C: the line is dropped, a new prompt comes
             except EOFError:

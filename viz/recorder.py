@@ -47,13 +47,20 @@ class Recorder:
         """Set for a live percept source: its dropped-frame count is logged with each turn."""
         self._state = RecordingState()
         self._events: queue.Queue[tuple[TurnEvent | None, threading.Event]] = queue.Queue()
+        self._begun = threading.Event()
         self._worker = threading.Thread(target=self._run, name="scenechat-recorder", daemon=True)
         self._worker.start()
+
+    def begin(self) -> None:
+        """Start loading rerun (about a second of work on a background thread). A chat on a
+        terminal calls this once its prompt shows, so the import never slows the prompt."""
+        self._begun.set()
 
     def __call__(self, event: TurnEvent) -> None:
         """Log one turn and return once it is flushed (or the recorder has failed)."""
         if self.failed is not None:
             return
+        self.begin()  # at the latest with the first turn
         done = threading.Event()
         self._events.put((event, done))
         done.wait(TURN_TIMEOUT_S)
@@ -62,10 +69,12 @@ class Recorder:
         """Finish the file (its footer) and stop the worker."""
         done = threading.Event()
         self._events.put((None, done))
+        self.begin()
         self._worker.join(TURN_TIMEOUT_S)
 
     # -- worker --------------------------------------------------------------------------
     def _run(self) -> None:
+        self._begun.wait()
         rr, rec = self._start()
         while True:
             event, done = self._events.get()
@@ -130,12 +139,16 @@ def open_recorder(
     strict: bool = False,
     arrows_above: float = LoggingOptions.arrows_above,
     degree_plots: int = LoggingOptions.degree_plots,
+    deferred: bool = False,
 ) -> Recorder:
-    """The entry point the command line finds through the `scenechat.viz` plugin group.
+    """The recorder the session opens (`deferred`: rerun loads only once `begin()` is called).
 
     `SCENECHAT_RERUN_STRICT=1` in the environment turns rerun's strict mode on (the tests do),
     so malformed logging raises inside the recorder and is reported, instead of only warning.
     """
     strict = strict or os.environ.get("SCENECHAT_RERUN_STRICT") == "1"
     options = LoggingOptions(arrows_above=arrows_above, degree_plots=degree_plots)
-    return Recorder(path, connect_url=connect_url, strict=strict, options=options)
+    recorder = Recorder(path, connect_url=connect_url, strict=strict, options=options)
+    if not deferred:  # else rerun loads on `begin()`, or with the first turn
+        recorder.begin()
+    return recorder
