@@ -28,7 +28,7 @@ import numpy as np
 from PIL import Image
 
 from bench.devtools import LOOPBACK, Browser, DevToolsError
-from bench.viewer_state import STARTED, ViewerState, ViewState, read_state, set_time
+from bench.viewer_state import STARTED, ViewerState, ViewState, hold_time, read_state
 
 ROOT = Path(__file__).resolve().parent.parent
 SETTLE_S = 6.0
@@ -194,8 +194,8 @@ def screenshot(
             return state.loading == 0 and state.timelines.get("turn", (0, 0))[1] >= final
 
         _wait("did not load the whole recording", loaded, timeout_s)
-        set_time(page, "turn", turn)
-        _wait("did not move to the turn", lambda: read_state(page).cursor == turn, 30)
+        if not hold_time(page, "turn", turn):
+            raise DevToolsError(f"the viewer's time cursor did not stay at turn {turn}")
         time.sleep(SETTLE_S)
         out.parent.mkdir(parents=True, exist_ok=True)
         png = page.screenshot_png()
@@ -233,8 +233,8 @@ def main(argv: list[str] | None = None) -> int:
     for view in shot.views:
         status = "; ".join(f"{r.severity}: {r.summary}" for r in view.reports) or "ok"
         print(f"  {view.name} ({view.view_class}, {view.origin or '/'}): {status}")
-    for error in shot.errors:
-        print(f"  error: {error}")
+    for problem in shot.errors:
+        print(f"  error: {problem}")
     return 1 if shot.errors else 0
 
 

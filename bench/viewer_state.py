@@ -11,8 +11,12 @@ hand, by field number, so that no protobuf package is needed:
     TimeCursor: timeline = 1, time = 3 (TimelineTime: time = 1)
     ViewerView: view_id = 1, class = 2, name = 3, origin = 4, visible = 5, reports = 6
     ViewerReport: severity = 1, summary = 2, details = 3
-    ViewerControlRequest: set_time_cursor = 6
+    ViewerControlRequest: set_time_cursor = 6, run_command = 11
     SetTimeCursorRequest: timeline = 2, time = 3, play = 4
+    RunCommandRequest: id = 1
+
+(A `play = false` does not stop a file that is playing in 0.41: `hold_time` toggles play/pause
+when the cursor keeps moving.)
 
 A view's reports are the viewer's own account of what it failed to show (the red panel a
 person sees, such as "Can only show one text document at a time"), which is what the screenshot
@@ -23,6 +27,7 @@ from __future__ import annotations
 
 import base64
 from dataclasses import dataclass
+from time import sleep
 from typing import Any
 
 Fields = dict[int, list[Any]]
@@ -163,9 +168,12 @@ def _field(number: int, payload: bytes | int) -> bytes:
 
 
 def set_time_request(timeline: str, time: int) -> bytes:
-    """A `ViewerControlRequest` that moves the cursor to `time` on `timeline`, paused."""
-    cursor = _field(2, _field(1, timeline.encode())) + _field(3, _field(1, time)) + _field(4, 0)
+    """A `ViewerControlRequest` that moves the cursor to `time` on `timeline`."""
+    cursor = _field(2, _field(1, timeline.encode())) + _field(3, _field(1, time))
     return _field(6, cursor)
+
+
+TOGGLE_PLAY = _field(11, _field(1, b"recording.toggle_play_pause"))
 
 
 def read_state(page: Any) -> ViewerState:
@@ -173,6 +181,16 @@ def read_state(page: Any) -> ViewerState:
     return parse_state(base64.b64decode(page.evaluate(_READ_STATE)))
 
 
-def set_time(page: Any, timeline: str, time: int) -> None:
-    request = base64.b64encode(set_time_request(timeline, time)).decode()
-    page.evaluate(_CONTROL % request)
+def _control(page: Any, request: bytes) -> None:
+    page.evaluate(_CONTROL % base64.b64encode(request).decode())
+
+
+def hold_time(page: Any, timeline: str, time: int, *, tries: int = 4) -> bool:
+    """Move the cursor to `time` and keep it there (pausing playback); whether it held."""
+    for _ in range(tries):
+        _control(page, set_time_request(timeline, time))
+        sleep(1.5)
+        if read_state(page).cursor == time:
+            return True
+        _control(page, TOGGLE_PLAY)  # it was playing on: pause, then place it again
+    return False

@@ -520,6 +520,7 @@ class DialogueManager(TableIntents):
             degrees=self._degrees(),
             knowledge_changed=changed,
             class_of=self.memory.scene_class,
+            threshold=self.memory.settings.threshold,
         )
         for observer in list(self._observers):
             try:

@@ -17,7 +17,8 @@ from scenechat.dialogue.pending import Pending
 from scenechat.dialogue.turn import Turn
 from scenechat.dialogue.understanding import Request, strip_article
 from scenechat.grounding import Frame, GroundedScene, Resolution, demo_frame, resolve
-from scenechat.grounding.editing import STEP_M, with_moved, with_object, with_placed, without
+from scenechat.grounding.editing import STEP_M, moved, with_object, with_placed, without
+from scenechat.grounding.errors import EditRefusedError
 from scenechat.grounding.referring import relation_named
 
 
@@ -151,7 +152,12 @@ class TableIntents:
             if isinstance(referred, Turn):
                 return referred
             landmark = referred[0]
-        frame, new = with_object(self.world.frame, type_name, relation=relation, landmark=landmark)
+        try:
+            frame, new = with_object(
+                self.world.frame, type_name, relation=relation, landmark=landmark
+            )
+        except EditRefusedError as refused:
+            return self._turn(utterance, "edit", f"I cannot put a {type_name.lower()}: {refused}.")
         self.set_frame(frame)
         where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
         return self._edited(utterance, f"I put a {type_name.lower()} ({new}){where}.")
@@ -169,10 +175,15 @@ class TableIntents:
             return object_id
         direction = {"backwards": "back"}.get(request.argument or "", request.argument or "left")
         distance = int(request.landmark) / 100 if request.landmark else STEP_M
-        self.set_frame(with_moved(self.world.frame, object_id, direction, distance_m=distance))
-        return self._edited(
-            utterance, f"I moved {object_id} {direction} by {distance * 100:.0f} cm."
-        )
+        try:
+            move = moved(self.world.frame, object_id, direction, distance_m=distance)
+        except EditRefusedError as refused:
+            return self._turn(utterance, "edit", str(refused))
+        self.set_frame(move.frame)
+        done = f"I moved {object_id} {direction} by {move.distance_m * 100:.0f} cm"
+        if move.blocked_by is not None:  # stopped short rather than into another box
+            done += f" (not {distance * 100:.0f}: {move.blocked_by} is in the way)"
+        return self._edited(utterance, done + ".")
 
     def _on_move_to(self, utterance: str, request: Request) -> Turn:
         object_id = self._edit_target(utterance, request.name or "")
@@ -186,9 +197,11 @@ class TableIntents:
         landmark = referred[0]
         if landmark == object_id:
             return self._turn(utterance, "edit", f"I cannot put {object_id} {words} itself.")
-        self.set_frame(
-            with_placed(self.world.frame, object_id, relation=relation, landmark=landmark)
-        )
+        try:
+            frame = with_placed(self.world.frame, object_id, relation=relation, landmark=landmark)
+        except EditRefusedError as refused:
+            return self._turn(utterance, "edit", f"I cannot move {object_id}: {refused}.")
+        self.set_frame(frame)
         return self._edited(
             utterance, f"I moved {object_id} {relation.replace('_', ' ')} {landmark}."
         )

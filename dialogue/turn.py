@@ -106,3 +106,5 @@ class TurnEvent:
     """Whether the learned scenes or the hierarchy changed since the previous event."""
     class_of: Callable[[str], SceneClass] | None = None
     """The class a learned scene now has (read on demand)."""
+    threshold: float = 0.97
+    """Theta: the degree from which a scene is recognised as a class (the recording draws it)."""

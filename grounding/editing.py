@@ -2,12 +2,20 @@
 
 The simulator the paper used, as pure functions from frame to frame. An edited table is
 grounded from its geometry (its explicit relations, if it had any, no longer describe it).
+
+The table stays physically plausible: no edit leaves two boxes inside each other. A new or
+placed object goes to the free spot nearest to where it was asked for, on the side asked for,
+resting on the table (or, for "on", on top of what is already there); a move stops where the
+box would land in another, short of it (`Move.blocked_by` says which), or is refused when it
+cannot move at all (`EditRefusedError`).
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
+import numpy as np
+from scenechat.grounding.errors import EditRefusedError
 from scenechat.grounding.frame import DEFAULT_SIZE_M, Frame, PerceivedObject, Vector3
 
 STEP_M = 0.15
@@ -37,6 +45,38 @@ MOVES: dict[str, Vector3] = {
     "up": (0.0, 0.0, 1.0),
     "down": (0.0, 0.0, -1.0),
 }
+SEARCH_STEP_M = 0.01
+"""The grid a free spot is looked for on, and the step a blocked move is cut back by."""
+SEARCH_REACH_M = 0.6
+"""How far from the asked-for spot a free one is looked for."""
+TOUCH_M = 1e-6
+"""Boxes closer than this inside each other count as touching, not overlapping."""
+
+
+@dataclass(frozen=True)
+class Move:
+    """A move as done: the table after it, how far the object went, and what stopped it short."""
+
+    frame: Frame
+    distance_m: float
+    blocked_by: str | None = None
+
+
+def overlapping(a: PerceivedObject, b: PerceivedObject) -> bool:
+    """Whether two objects' boxes are inside each other (touching faces are not)."""
+    if a.position_in_table_m is None or b.position_in_table_m is None:
+        return False
+    return all(
+        abs(p - q) < (s + t) / 2 - TOUCH_M
+        for p, q, s, t in zip(
+            a.position_in_table_m, b.position_in_table_m, a.size_m, b.size_m, strict=True
+        )
+    )
+
+
+def _blockers(position: Vector3, size: Vector3, others: tuple[PerceivedObject, ...]) -> list[str]:
+    probe = PerceivedObject(id="?", types=(), position_in_table_m=position, size_m=size)
+    return [o.id for o in others if overlapping(probe, o)]
 
 
 def _edited(frame: Frame, objects: tuple[PerceivedObject, ...]) -> Frame:
@@ -72,9 +112,9 @@ def with_object(
     size = SIZES_M.get(type_name, DEFAULT_SIZE_M)
     if landmark is not None and relation is not None:
         base = next(o for o in objects if o.id == landmark)
-        position = _beside(base, size, relation)
+        position = _free_spot(base, size, relation, objects)
     else:
-        position = (0.0, 0.25, size[2] / 2)
+        position = _free_near((0.0, 0.25, size[2] / 2), size, objects, relation="near")
     object_id = new_id(frame, type_name)
     added = PerceivedObject(
         id=object_id, types=((type_name, 1.0),), position_in_table_m=position, size_m=size
@@ -86,15 +126,59 @@ def with_placed(frame: Frame, object_id: str, *, relation: str, landmark: str) -
     """The table with `object_id` moved to stand `relation` of `landmark` (on it, for above)."""
     objects = _placed(frame)
     base = next(o for o in objects if o.id == landmark)
+    moving = next(o for o in objects if o.id == object_id)
+    others = tuple(o for o in objects if o.id != object_id)
+    spot = _free_spot(base, moving.size_m, relation, others)
     return _edited(
         frame,
-        tuple(
-            replace(o, position_in_table_m=_beside(base, o.size_m, relation))
-            if o.id == object_id
-            else o
-            for o in objects
-        ),
+        tuple(replace(o, position_in_table_m=spot) if o.id == object_id else o for o in objects),
     )
+
+
+def _free_spot(
+    base: PerceivedObject, size_m: Vector3, relation: str, others: tuple[PerceivedObject, ...]
+) -> Vector3:
+    """Where an object of `size_m` goes `relation` of `base`: the free spot nearest to the one
+    `_beside` gives, further out on the same side (or across it); on top of whatever is
+    already on `base` for above."""
+    wanted = _beside(base, size_m, relation)
+    if relation == "above":
+        x, y, z = wanted
+        while blockers := [o for o in others if o.id in _blockers((x, y, z), size_m, others)]:
+            z = max(o.position_in_table_m[2] + o.size_m[2] / 2 for o in blockers)  # type: ignore[index]
+            z += size_m[2] / 2
+        return (x, y, z)
+    return _free_near(wanted, size_m, others, relation=relation)
+
+
+def _free_near(
+    wanted: Vector3, size_m: Vector3, others: tuple[PerceivedObject, ...], *, relation: str
+) -> Vector3:
+    """The grid spot nearest to `wanted` where a box of `size_m` overlaps none of `others`,
+    only further out along the relation's direction (either way across it), at `wanted`'s
+    height; for near, any way round."""
+    steps = np.arange(-SEARCH_REACH_M, SEARCH_REACH_M + SEARCH_STEP_M / 2, SEARCH_STEP_M)
+    along, across = np.meshgrid(steps, steps, indexing="ij")
+    dx, dy, _ = DIRECTIONS.get(relation, DIRECTIONS["near"])
+    if relation in DIRECTIONS and relation != "near":
+        keep = along >= -TOUCH_M
+        along, across = along[keep], across[keep]
+        xs, ys = wanted[0] + along * dx - across * dy, wanted[1] + along * dy + across * dx
+    else:
+        xs, ys = wanted[0] + along.ravel(), wanted[1] + across.ravel()
+    free = np.ones(xs.shape, dtype=bool)
+    for other in others:
+        if other.position_in_table_m is None:
+            continue
+        ox, oy, oz = other.position_in_table_m
+        reach = [(s + t) / 2 - TOUCH_M for s, t in zip(size_m, other.size_m, strict=True)]
+        if abs(wanted[2] - oz) < reach[2]:
+            free &= ~((np.abs(xs - ox) < reach[0]) & (np.abs(ys - oy) < reach[1]))
+    if not free.any():
+        raise EditRefusedError(f"there is no free place {relation.replace('_', ' ')} there")
+    cost = np.hypot(xs - wanted[0], ys - wanted[1])
+    best = int(np.argmin(np.where(free, cost, np.inf)))
+    return (round(float(xs[best]), 6), round(float(ys[best]), 6), wanted[2])
 
 
 def _beside(base: PerceivedObject, size_m: Vector3, relation: str) -> Vector3:
@@ -111,16 +195,41 @@ def _beside(base: PerceivedObject, size_m: Vector3, relation: str) -> Vector3:
 def with_moved(
     frame: Frame, object_id: str, direction: str, *, distance_m: float = STEP_M
 ) -> Frame:
+    return moved(frame, object_id, direction, distance_m=distance_m).frame
+
+
+def moved(frame: Frame, object_id: str, direction: str, *, distance_m: float = STEP_M) -> Move:
+    """`object_id` moved `distance_m` in `direction` (lifted over what lies between, as a hand
+    would), or cut back to the farthest spot short of that where its box enters no other's and
+    does not sink into the table; `EditRefusedError` when no such spot is left. Boxes it is
+    already inside (a frame that came so) do not count: it may move out of them."""
     dx, dy, dz = MOVES[direction]
-    objects = []
-    for item in _placed(frame):
-        if item.id == object_id and item.position_in_table_m is not None:
-            x, y, z = item.position_in_table_m
-            moved = (x + dx * distance_m, y + dy * distance_m, z + dz * distance_m)
-            objects.append(replace(item, position_in_table_m=moved))
-        else:
-            objects.append(item)
-    return _edited(frame, tuple(objects))
+    objects = _placed(frame)
+    item = next(o for o in objects if o.id == object_id)
+    others = tuple(o for o in objects if o.id != object_id)
+    x, y, z = item.position_in_table_m or (0.0, 0.0, 0.0)
+    already = set(_blockers((x, y, z), item.size_m, others))
+    reach, blocked_by = distance_m, None
+    bottom = z - item.size_m[2] / 2
+    if dz < 0 and bottom >= -TOUCH_M and bottom < reach:  # it rests on the table at the lowest
+        reach, blocked_by = bottom, "the table"
+    gone = reach  # lifted over whatever lies between: only where it lands must be free
+    while gone > TOUCH_M:
+        at = (x + dx * gone, y + dy * gone, z + dz * gone)
+        in_the_way = [b for b in _blockers(at, item.size_m, others) if b not in already]
+        if not in_the_way:
+            break
+        blocked_by = blocked_by if blocked_by == "the table" else in_the_way[0]
+        gone = max(gone - SEARCH_STEP_M / 2, 0.0)
+    if gone <= TOUCH_M < distance_m:
+        raise EditRefusedError(
+            f"I cannot move {object_id} {direction}: {blocked_by} is in the way."
+        )
+    position = (x + dx * gone, y + dy * gone, z + dz * gone)
+    placed = tuple(
+        replace(o, position_in_table_m=position) if o.id == object_id else o for o in objects
+    )
+    return Move(_edited(frame, placed), gone, blocked_by if gone < distance_m - TOUCH_M else None)
 
 
 def without(frame: Frame, object_id: str) -> Frame:

@@ -11,3 +11,7 @@ class GroundingError(ScenechatError):
 
 class FrameError(GroundingError, ValueError):
     """A malformed percept frame; the message names the frame, the field and what was expected."""
+
+
+class EditRefusedError(GroundingError, ValueError):
+    """A demo-table edit that would leave two boxes inside each other; nothing was changed."""

@@ -20,7 +20,9 @@ from typing import Any
 from scenechat.dialogue.turn import TurnEvent
 from scenechat.viz import paths
 from scenechat.viz.blueprint import default_blueprint
+from scenechat.viz.extent import Extent
 from scenechat.viz.turn_logging import LoggingOptions, RecordingState, log_turn
+from scenechat.viz.world_logging import extent_of
 
 TURN_TIMEOUT_S = 30.0
 """How long a turn waits for its data to reach the file before the recorder gives up."""
@@ -43,6 +45,9 @@ class Recorder:
         self.options = options or LoggingOptions()
         self.failed: str | None = None
         self._state = RecordingState()
+        self._opened = False
+        self._framed: Extent | None = None
+        """What the blueprint last sent frames in the Table view."""
         self._events: queue.Queue[tuple[TurnEvent | None, threading.Event]] = queue.Queue()
         self._worker = threading.Thread(target=self._run, name="scenechat-recorder", daemon=True)
         self._worker.start()
@@ -83,23 +88,45 @@ class Recorder:
 
             rr.set_strict_mode(self.strict)
             rec = rr.RecordingStream(paths.APPLICATION_ID, recording_id=uuid.uuid4())
-            if self.connect_url is not None:
-                rec.connect_grpc(self.connect_url, default_blueprint=default_blueprint())
-            elif self.path is not None:
-                self.path.parent.mkdir(parents=True, exist_ok=True)
-                rec.save(self.path, default_blueprint=default_blueprint())
             result[:] = [rr, rec]
 
         self._guarded(start)
         return result[0], result[1]
 
+    def _open(self, rec: Any, framed: Extent | None) -> None:
+        """The file (or viewer) opens at the first turn, so that the blueprint can frame the
+        table that turn shows."""
+        self._framed = framed
+        if self.connect_url is not None:
+            rec.connect_grpc(self.connect_url, default_blueprint=default_blueprint(framed))
+        elif self.path is not None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            rec.save(self.path, default_blueprint=default_blueprint(framed))
+        self._opened = True
+
     def _log(self, rr: Any, rec: Any, event: TurnEvent) -> None:
+        if not self._opened:
+            first = extent_of(event.world) if event.world is not None else None
+            self._open(rec, first.widened() if first is not None else None)
         log_turn(rr, rec, event, self._state, self.options)
+        framed = self._state.framed
+        if framed is not None and (self._framed is None or not self._framed.contains(framed)):
+            # a table that reaches beyond what the view frames: the blueprint frames it all (the
+            # viewer shows the last one sent; the margin keeps that to a few per session)
+            self._framed = framed.widened()
+            rec.send_blueprint(default_blueprint(self._framed), make_active=True, make_default=True)
         rec.flush(timeout_sec=TURN_TIMEOUT_S)
 
     def _finish(self, rec: Any) -> None:
         if rec is not None and self.failed is None:
-            self._guarded(lambda: (rec.flush(timeout_sec=TURN_TIMEOUT_S), rec.disconnect()))
+
+            def finish() -> None:
+                if not self._opened:
+                    self._open(rec, None)
+                rec.flush(timeout_sec=TURN_TIMEOUT_S)
+                rec.disconnect()
+
+            self._guarded(finish)
 
     def _guarded(self, action: Any) -> None:
         try:

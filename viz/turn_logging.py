@@ -3,32 +3,24 @@
 from __future__ import annotations
 
 import heapq
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
 from scenechat.dialogue.turn import TurnEvent
 from scenechat.grounding import GroundedScene
 from scenechat.reasoner import SceneClass, reduced
-from scenechat.viz import paths
+from scenechat.viz import palette, paths
+from scenechat.viz.extent import Extent
+from scenechat.viz.hierarchy_layout import degree_spots, node_positions
+from scenechat.viz.world_logging import MAX_ARROWS, extent_of, log_world
 
-_PALETTE = (
-    (66, 133, 244),
-    (219, 68, 55),
-    (244, 180, 0),
-    (15, 157, 88),
-    (171, 71, 188),
-    (0, 172, 193),
-    (255, 112, 67),
-    (158, 157, 36),
-)
+__all__ = ["MAX_ARROWS", "LoggingOptions", "RecordingState", "log_turn", "recognition_series"]
 
-MAX_ARROWS = 2_000
-"""Relations drawn per frame, strongest first, each once (no converse arrow back): a table of
-200 objects has 70,000 above 0.1, which no one reads and which cost 200 ms a frame."""
 MAX_GRAPH_EDGES = 5_000
 """Beyond this many pairs the graphs are not drawn (a note says so): no viewer lays them out."""
+MAX_LISTED_CLASSES = 50
+"""The Classes view lists this many classes in order of teaching, then says how many more."""
 MAX_FIRST_DOCUMENTS = 500
 """A session opened on a larger memory writes class documents only for classes it changes."""
 MAX_RECOGNITION_SERIES = 100
@@ -43,8 +35,17 @@ flushed, so each scene's scalar is a chunk of its own)."""
 class RecordingState:
     """What the recording already shows, so each turn logs only what changed."""
 
-    type_colours: dict[str, tuple[int, int, int]] = field(default_factory=dict)
+    type_colours: dict[str, palette.RGB] = field(default_factory=dict)
+    series_colours: dict[str, palette.RGB] = field(default_factory=dict)
+    """Each scene's colour, in series and graph nodes alike, by the order it first appeared."""
     class_documents: set[str] = field(default_factory=set)
+    class_texts: dict[str, str] = field(default_factory=dict)
+    """The markdown last written for each class, for the one list the Classes view shows."""
+    class_list_logged: bool = False
+    theta: float | None = None
+    """The threshold line's value, once its name and colour are logged."""
+    framed: Extent | None = None
+    """What the Table view's eye frames: the extent of every table drawn so far."""
     world: GroundedScene | None = None
     """The percepts last drawn: the viewer keeps showing them until new ones come."""
     recognition_series: set[str] = field(default_factory=set)
@@ -70,15 +71,50 @@ def log_turn(
     rec.log(paths.DIALOGUE, rr.TextLog(f"robot: {turn.reply}", level=level))
     rec.log(paths.TIMING, rr.Scalars(turn.ms))
     if event.world is not None and event.world is not state.world:
-        _log_world(rr, rec, event.world, state, options)
+        extent = extent_of(event.world)
+        if extent is not None:
+            state.framed = extent if state.framed is None else state.framed.union(extent)
+        log_world(
+            rr,
+            rec,
+            event.world,
+            type_colours=state.type_colours,
+            arrows_above=options.arrows_above,
+            framed=state.framed,
+        )
         state.world = event.world
+    _log_degrees(rr, rec, event, state, options)
+    if event.knowledge_changed or not state.class_list_logged:
+        _log_hierarchy(rr, rec, event, state)
+        _log_classes(rr, rec, event, state)
+
+
+def _log_degrees(
+    rr: Any, rec: Any, event: TurnEvent, state: RecordingState, options: LoggingOptions
+) -> None:
+    """Each scene's degree in a colour of its own (logged with the series the first time it
+    is plotted), and theta as a line of its own."""
+    if state.theta is None:
+        line = rr.SeriesLines(
+            colors=palette.THRESHOLD, names=f"theta {event.threshold:.2f}", widths=1.0
+        )
+        rec.log(paths.RECOGNITION, line, static=True)
+        state.theta = event.threshold
+    rec.log(paths.RECOGNITION, rr.Scalars(event.threshold))
     for name, degree in recognition_series(
         event.degrees, state, limit=options.degree_plots
     ).items():
-        rec.log(f"{paths.RECOGNITION}/{rr.escape_entity_path_part(name)}", rr.Scalars(degree))
-    if event.knowledge_changed:
-        _log_hierarchy(rr, rec, event)
-        _log_classes(rr, rec, event, state)
+        entity = f"{paths.RECOGNITION}/{rr.escape_entity_path_part(name)}"
+        if name not in state.series_colours:
+            colour = series_colour(state, name)
+            rec.log(entity, rr.SeriesLines(colors=colour, names=name, widths=2.0), static=True)
+        rec.log(entity, rr.Scalars(degree))
+
+
+def series_colour(state: RecordingState, name: str) -> palette.RGB:
+    if name not in state.series_colours:
+        state.series_colours[name] = palette.series_colour(len(state.series_colours))
+    return state.series_colours[name]
 
 
 def recognition_series(
@@ -95,66 +131,7 @@ def recognition_series(
     return shown
 
 
-def _log_world(
-    rr: Any, rec: Any, world: GroundedScene, state: RecordingState, options: LoggingOptions
-) -> None:
-    objects = world.frame.objects
-    centres = _display_positions(world)
-    labels, colours = [], []
-    for item in objects:
-        name, degree = item.likeliest_type()
-        labels.append(f"{item.id}: {name} {_short(degree)}")
-        colours.append(_colour(state, name))
-    rec.log(
-        paths.OBJECTS,
-        rr.Boxes3D(
-            centers=centres,
-            half_sizes=[[s / 2 for s in item.size_m] for item in objects],
-            labels=labels,
-            colors=colours,
-        ),
-    )
-    index = {item.id: i for i, item in enumerate(objects)}
-    strongest = world.statements(limit=MAX_ARROWS)
-    shown = [r for r in strongest if r.degree > options.arrows_above]
-    rec.log(
-        paths.RELATIONS,
-        rr.Arrows3D(
-            origins=[centres[index[r.reference]] for r in shown],
-            vectors=[centres[index[r.target]] - centres[index[r.reference]] for r in shown],
-            labels=[f"{r.relation} {r.degree:.2f}" for r in shown],
-        ),
-    )
-    features = "\n".join(f"- {f}: {c:.4g}" for f, c in world.individual.items())
-    if len(shown) == MAX_ARROWS:
-        features += f"\n\n(arrows: the {MAX_ARROWS} strongest relations)"
-    rec.log(paths.SCENE, rr.TextDocument(features or "(no features)", media_type="text/markdown"))
-
-
-def _short(degree: float) -> str:
-    """`.80` and `1.00`: the label form of a degree."""
-    text = f"{degree:.2f}"
-    return text[1:] if text.startswith("0.") else text
-
-
-def _colour(state: RecordingState, type_name: str) -> tuple[int, int, int]:
-    if type_name not in state.type_colours:
-        state.type_colours[type_name] = _PALETTE[len(state.type_colours) % len(_PALETTE)]
-    return state.type_colours[type_name]
-
-
-def _display_positions(world: GroundedScene) -> Any:
-    """Frame positions, or a row along +x for a frame that gives relations only."""
-    return np.array(
-        [
-            item.position_in_table_m if item.position_in_table_m is not None else (0.25 * i, 0, 0)
-            for i, item in enumerate(world.frame.objects)
-        ],
-        dtype=float,
-    ).reshape(-1, 3)
-
-
-def _log_hierarchy(rr: Any, rec: Any, event: TurnEvent) -> None:
+def _log_hierarchy(rr: Any, rec: Any, event: TurnEvent, state: RecordingState) -> None:
     names = list(event.scene_names)
     if not names or len(event.hierarchy) > MAX_GRAPH_EDGES:
         rec.log(paths.HIERARCHY, rr.Clear(recursive=True))
@@ -172,8 +149,12 @@ def _log_hierarchy(rr: Any, rec: Any, event: TurnEvent) -> None:
         _edge_values(rr, [d for _, _, d in edges]),
     )
     pairs = {(a, b): d for a, b, d in edges}
-    _log_labelled_graph(rr, rec, paths.FULL_HIERARCHY, names, pairs.items())
-    _log_labelled_graph(rr, rec, paths.REDUCED_HIERARCHY, names, reduced(pairs).items())
+    positions = node_positions(names, pairs, theta=event.threshold)
+    colours = [series_colour(state, name) for name in names]
+    for entity, shown in ((paths.FULL_HIERARCHY, pairs), (paths.REDUCED_HIERARCHY, reduced(pairs))):
+        _log_drawn_graph(
+            rr, rec, entity, names=names, colours=colours, positions=positions, edges=shown
+        )
 
 
 def _edge_values(rr: Any, degrees: list[float]) -> Any:
@@ -183,27 +164,32 @@ def _edge_values(rr: Any, degrees: list[float]) -> Any:
     return rr.AnyValues(edge_count=0)
 
 
-def _log_labelled_graph(
+def _log_drawn_graph(
     rr: Any,
     rec: Any,
     entity: str,
+    *,
     names: list[str],
-    edges: Iterable[tuple[tuple[str, str], float]],
+    colours: list[palette.RGB],
+    positions: Mapping[str, tuple[float, float]],
+    edges: Mapping[tuple[str, str], float],
 ) -> None:
-    """Each edge through a small node labelled with its degree: a graph with edge labels."""
-    middles, links = [], []
-    for (sub, sup), degree in edges:
-        middle = f"{sub} ⊑ {sup}"
-        middles.append((middle, f"{degree:.2f}"))
-        links += [(sub, middle), (middle, sup)]
+    """Scene names as nodes where the layout put them, sub -> sup edges between them, and each
+    edge's degree as a label beside the edge where it fits (a node of its own, `sub ⊑ sup`, in
+    grey, with no edge: the graph view has no edge labels)."""
+    strongest = sorted(edges.items(), key=lambda item: (-item[1], item[0]))
+    texts = [(sub, sup, f"{degree:.2f}") for (sub, sup), degree in strongest]
+    spots = degree_spots(positions, texts)
+    placed = [(t, spot) for t, spot in zip(texts, spots, strict=True) if spot is not None]
     rec.log(
         entity,
         rr.GraphNodes(
-            node_ids=names + [m for m, _ in middles],
-            labels=names + [label for _, label in middles],
-            radii=[8.0] * len(names) + [2.0] * len(middles),
+            node_ids=names + [f"{sub} ⊑ {sup}" for (sub, sup, _), _ in placed],
+            labels=names + [text for (_, _, text), _ in placed],
+            positions=[positions[name] for name in names] + [spot for _, spot in placed],
+            colors=colours + [palette.THRESHOLD] * len(placed),
         ),
-        rr.GraphEdges(links, graph_type="directed"),
+        rr.GraphEdges([pair for pair, _ in strongest], graph_type="directed"),
     )
 
 
@@ -217,15 +203,36 @@ def _log_classes(rr: Any, rec: Any, event: TurnEvent, state: RecordingState) -> 
         changed = set()
     if event.turn.learned is not None:
         changed.add(event.turn.learned)
+    for gone in set(state.class_texts) - present:
+        del state.class_texts[gone]
     if event.class_of is not None:
         for name in sorted(changed & present):
+            text = class_markdown(name, event.class_of(name))
+            state.class_texts[name] = text
             rec.log(
                 f"{paths.CLASSES}/{rr.escape_entity_path_part(name)}",
-                rr.TextDocument(
-                    class_markdown(name, event.class_of(name)), media_type="text/markdown"
-                ),
+                rr.TextDocument(text, media_type="text/markdown"),
             )
     state.class_documents = present
+    rec.log(paths.CLASSES, rr.TextDocument(class_list(event, state), media_type="text/markdown"))
+    state.class_list_logged = True
+
+
+def class_list(event: TurnEvent, state: RecordingState) -> str:
+    """Every learned class at this turn, in order of teaching, as the one document the Classes
+    view shows (a text view shows exactly one document)."""
+    names = event.scene_names
+    if not names:
+        return "No scenes learned yet."
+    parts = []
+    for name in names[:MAX_LISTED_CLASSES]:
+        if name not in state.class_texts and event.class_of is not None:
+            state.class_texts[name] = class_markdown(name, event.class_of(name))
+        parts.append(state.class_texts.get(name, f"# {name}"))
+    if len(names) > MAX_LISTED_CLASSES:
+        more = len(names) - MAX_LISTED_CLASSES
+        parts.append(f"(and {more:,} more: `scenechat review` lists them all)")
+    return "\n\n".join(parts)
 
 
 def class_markdown(name: str, scene_class: SceneClass) -> str:

@@ -1,0 +1,199 @@
+"""The table as the recording draws it: boxes, relation arrows, a few readable labels.
+
+Every relation above `--arrows-above` is an arrow (coloured by kind, from box surface to box
+surface, parallel arrows of one pair stacked a little apart so none hides another); the labels
+of all of them are kept in the data, but the viewer shows only the strongest few, placed above
+the boxes where no label already is. A person reads six labels; forty on top of each other they
+do not.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from scenechat.grounding import GroundedScene
+from scenechat.viz import palette, paths
+from scenechat.viz.blueprint import ELEVATION_DEG, metres_per_px
+from scenechat.viz.extent import Extent
+
+MAX_ARROWS = 2_000
+"""Relations drawn per frame, strongest first, each once (no converse arrow back): a table of
+200 objects has 70,000 above 0.1, which no one reads and which cost 200 ms a frame."""
+MAX_RELATION_LABELS = 6
+"""Labels shown in the view: the strongest relations; the rest are unlabelled arrows."""
+STACK_M = 0.012
+"""How far apart parallel arrows between the same two objects are drawn, upwards."""
+LABEL_LIFT_M = 0.03
+LABEL_LINES = 6
+"""How many lines above its boxes a label may be raised to find a free spot."""
+"""A relation label floats this far above the taller of its two boxes."""
+CHAR_PX, LINE_PX = 7.5, 22.0
+"""About how wide a label character is and how tall a label line, in the viewer, in pixels."""
+
+
+def display_positions(world: GroundedScene) -> Any:
+    """Frame positions, or a row along +x for a frame that gives relations only."""
+    return np.array(
+        [
+            item.position_in_table_m if item.position_in_table_m is not None else (0.25 * i, 0, 0)
+            for i, item in enumerate(world.frame.objects)
+        ],
+        dtype=float,
+    ).reshape(-1, 3)
+
+
+def half_sizes(world: GroundedScene) -> Any:
+    return np.array([[s / 2 for s in o.size_m] for o in world.frame.objects], dtype=float).reshape(
+        -1, 3
+    )
+
+
+def extent_of(world: GroundedScene) -> Extent | None:
+    """The boxes' extent, or None for an empty table."""
+    if not world.frame.objects:
+        return None
+    centres, halves = display_positions(world), half_sizes(world)
+    low, high = (centres - halves).min(axis=0), (centres + halves).max(axis=0)
+    return Extent(tuple(map(float, low)), tuple(map(float, high)))  # type: ignore[arg-type]
+
+
+def log_world(
+    rr: Any,
+    rec: Any,
+    world: GroundedScene,
+    *,
+    type_colours: dict[str, palette.RGB],
+    arrows_above: float,
+    framed: Extent | None,
+) -> None:
+    objects = world.frame.objects
+    centres, halves = display_positions(world), half_sizes(world)
+    labels, colours = [], []
+    for item in objects:
+        name, degree = item.likeliest_type()
+        labels.append(f"{item.id}: {name} {short(degree)}")
+        if name not in type_colours:
+            type_colours[name] = palette.type_colour(len(type_colours))
+        colours.append(type_colours[name])
+    rec.log(
+        paths.OBJECTS,
+        rr.Boxes3D(centers=centres, half_sizes=halves, labels=labels, colors=colours),
+    )
+    index = {item.id: i for i, item in enumerate(objects)}
+    shown = [r for r in world.statements(limit=MAX_ARROWS) if r.degree > arrows_above]
+    pairs = [(index[r.reference], index[r.target]) for r in shown]
+    origins, vectors = _arrows(centres, halves, pairs)
+    rec.log(
+        paths.RELATIONS,
+        rr.Arrows3D(
+            origins=origins,
+            vectors=vectors,
+            labels=[f"{r.relation} {r.degree:.2f}" for r in shown],
+            colors=[palette.relation_colour(r.relation) for r in shown],
+            show_labels=False,
+        ),
+    )
+    strongest = shown[:MAX_RELATION_LABELS]
+    texts = [f"{r.target} {r.relation} {r.reference} {r.degree:.2f}" for r in strongest]
+    spots = label_spots(
+        centres, halves, pairs[: len(strongest)], texts, labels, metres_per_px=metres_per_px(framed)
+    )
+    rec.log(
+        paths.RELATION_LABELS,
+        rr.Points3D(
+            [spot for spot in spots if spot is not None] or np.zeros((0, 3)),
+            labels=[t for t, spot in zip(texts, spots, strict=True) if spot is not None],
+            colors=[
+                palette.relation_colour(r.relation)
+                for r, spot in zip(strongest, spots, strict=True)
+                if spot is not None
+            ],
+            radii=0.002,
+        ),
+    )
+    features = "\n".join(f"- {f}: {c:.4g}" for f, c in world.individual.items())
+    if len(shown) == MAX_ARROWS:
+        features += f"\n\n(arrows: the {MAX_ARROWS} strongest relations)"
+    rec.log(paths.SCENE, rr.TextDocument(features or "(no features)", media_type="text/markdown"))
+
+
+def short(degree: float) -> str:
+    """`.80` and `1.00`: the label form of a degree."""
+    text = f"{degree:.2f}"
+    return text[1:] if text.startswith("0.") else text
+
+
+def _surface_reach(half: Any, direction: Any) -> float:
+    """From a box's centre along unit `direction`, the distance to its surface."""
+    with np.errstate(divide="ignore"):
+        reach = np.where(np.abs(direction) > 1e-9, half / np.abs(direction), np.inf)
+    return float(reach.min())
+
+
+def _arrows(centres: Any, halves: Any, pairs: Sequence[tuple[int, int]]) -> tuple[Any, Any]:
+    """Arrows from surface to surface; the k-th arrow of one pair raised k stacking steps."""
+    origins, vectors = np.zeros((len(pairs), 3)), np.zeros((len(pairs), 3))
+    seen: dict[frozenset[int], int] = {}
+    for n, (r, t) in enumerate(pairs):
+        start, end = centres[r].copy(), centres[t].copy()
+        span = end - start
+        length = float(np.linalg.norm(span))
+        if length > 1e-9:
+            direction = span / length
+            near_end, far_end = (
+                _surface_reach(halves[r], direction),
+                _surface_reach(halves[t], direction),
+            )
+            if near_end + far_end < length * 0.9:  # boxes apart: only the gap is drawn
+                start, end = start + direction * near_end, end - direction * far_end
+        k = seen.get(frozenset((r, t)), 0)
+        seen[frozenset((r, t))] = k + 1
+        lift = np.array([0.0, 0.0, STACK_M * k])
+        origins[n], vectors[n] = start + lift, end - start
+    return origins, vectors
+
+
+def label_spots(
+    centres: Any,
+    halves: Any,
+    pairs: Sequence[tuple[int, int]],
+    texts: Sequence[str],
+    object_labels: Sequence[str],
+    *,
+    metres_per_px: float,
+) -> list[tuple[float, float, float] | None]:
+    """Where each relation label goes: above its arrow's middle, raised a line at a time until
+    it overlaps no object label and no label placed before it as the eye sees them (across is
+    x; up on the screen is z, foreshortened by the eye's elevation, plus y, the far side of the
+    table higher up); None for one that finds no free spot within `LABEL_LINES`."""
+    elevation = math.radians(ELEVATION_DEG)
+    line_m = LINE_PX * metres_per_px
+
+    def up(point: Any) -> float:
+        return float(point[2] * math.cos(elevation) + point[1] * math.sin(elevation))
+
+    taken = [
+        (float(c[0]), up(c), len(text) * CHAR_PX * metres_per_px)
+        for c, text in zip(centres, object_labels, strict=True)
+    ]
+    spots: list[tuple[float, float, float] | None] = []
+    for (r, t), text in zip(pairs, texts, strict=True):
+        middle = (centres[r] + centres[t]) / 2
+        top = max(centres[r][2] + halves[r][2], centres[t][2] + halves[t][2]) + LABEL_LIFT_M
+        width = len(text) * CHAR_PX * metres_per_px
+        spot = None
+        for step in range(LABEL_LINES):
+            z = top + step * line_m / math.cos(elevation)
+            height = up((middle[0], middle[1], z))
+            if all(
+                abs(x - middle[0]) >= (w + width) / 2 or abs(h - height) >= line_m
+                for x, h, w in taken
+            ):
+                spot = (float(middle[0]), float(middle[1]), float(z))
+                taken.append((spot[0], height, width))
+                break
+        spots.append(spot)
+    return spots
