@@ -128,7 +128,9 @@ class Browser:
         self._chromium = chromium or find_chromium()
         if self._chromium is None:
             raise DevToolsError("no Chromium found: install Debian's `chromium` package")
-        self._profile = tempfile.TemporaryDirectory(prefix="scenechat-chromium-")
+        self._profile = tempfile.TemporaryDirectory(
+            prefix="scenechat-chromium-", ignore_cleanup_errors=True
+        )
         self._process: subprocess.Popen[bytes] | None = None
         self._socket: WebSocket | None = None
         self._session = ""
@@ -174,7 +176,12 @@ class Browser:
             except subprocess.TimeoutExpired:
                 self._process.kill()
                 self._process.wait()
+        # Chromium's helpers may still be writing the profile as the browser exits: once more
+        # after a moment, and whatever then remains is left to the system's temporary files
         self._profile.cleanup()
+        if Path(self._profile.name).exists():
+            time.sleep(1.0)
+            shutil.rmtree(self._profile.name, ignore_errors=True)
 
     def _endpoint(self, active_port: Path, timeout_s: float = 30.0) -> tuple[int, str]:
         deadline = time.monotonic() + timeout_s

@@ -201,6 +201,8 @@ def screenshot(
         png = page.screenshot_png()
         out.write_bytes(png)
         state: ViewerState = read_state(page)
+    if state.cursor != turn:
+        raise DevToolsError(f"the viewer's time cursor moved from turn {turn} to {state.cursor}")
     return Shot(out, turn, state.views, tuple(error_panels(png)))
 
 

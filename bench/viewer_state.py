@@ -185,12 +185,17 @@ def _control(page: Any, request: bytes) -> None:
     page.evaluate(_CONTROL % base64.b64encode(request).decode())
 
 
-def hold_time(page: Any, timeline: str, time: int, *, tries: int = 4) -> bool:
-    """Move the cursor to `time` and keep it there (pausing playback); whether it held."""
+def hold_time(page: Any, timeline: str, time: int, *, tries: int = 5) -> bool:
+    """Move the cursor to `time` and keep it there (pausing playback); whether it held: the
+    cursor read at `time` twice, two seconds apart."""
     for _ in range(tries):
         _control(page, set_time_request(timeline, time))
-        sleep(1.5)
-        if read_state(page).cursor == time:
+        sleep(1.0)
+        first = read_state(page).cursor
+        sleep(2.0)
+        second = read_state(page).cursor
+        if first == second == time:
             return True
-        _control(page, TOGGLE_PLAY)  # it was playing on: pause, then place it again
+        if first != second:  # still playing on: pause it, then place the cursor again
+            _control(page, TOGGLE_PLAY)
     return False

@@ -228,6 +228,8 @@ def test_only_the_strongest_few_relations_are_labelled_and_arrows_are_coloured_b
         kinds.setdefault(label.split()[0], set()).add(colour)
     assert all(len(colours) == 1 for colours in kinds.values())
     assert kinds["right_of"] != kinds["near"]
+    names = entity_rows(path, paths.OBJECT_LABELS, ("Points3D:labels",))[0].values
+    assert names["Points3D:labels"] == [f"B{i}: Book 1.00" for i in range(5)]
 
 
 def test_the_paper_hierarchy_puts_the_general_scene_on_top() -> None:

@@ -17,23 +17,55 @@ DEFAULT_TABLE = Extent((-0.45, 0.1, 0.0), (0.45, 0.7, 0.1))
 """What the Table view frames before any object is drawn: the demo table's reach."""
 ELEVATION_DEG = 55.0
 """How far above the table plane the eye looks down, from the robot's side (-y)."""
-FRAMING = 1.45
-"""Eye distance per metre of table width: the Table view is narrower than tall (its
-horizontal field of view is about 35 degrees), and a margin keeps the labels inside."""
-
-
 VIEW_M_PER_PX = 0.72 / 560
 """Metres of table per pixel of the Table view, per metre of eye distance: measured on a
 screenshot of the default layout at 1600 x 1000 (0.6 m across took 291 pixels at 1.63 m)."""
+HALF_WIDTH_TAN, HALF_HEIGHT_TAN = 0.36, 0.58
+"""Tangents of half the Table view's field of view across and up (its 580 x 930 pixels in the
+default layout, from the measurement above), less a tenth as a margin for the labels."""
+
+
+def eye_distance_m(framed: Extent | None) -> float:
+    """The least distance from which every corner of `framed` lies inside the Table view, as
+    the eye looks at its middle from the robot's side: the near, front corners seen from close
+    up need more room than the middle does."""
+    extent = framed or DEFAULT_TABLE
+    target = [(a + b) / 2 for a, b in zip(extent.low, extent.high, strict=True)]
+    elevation = math.radians(ELEVATION_DEG)
+    forward = (0.0, math.cos(elevation), -math.sin(elevation))  # from the eye to the target
+    up = (0.0, math.sin(elevation), math.cos(elevation))
+    corners = [
+        (x - target[0], y - target[1], z - target[2])
+        for x in (extent.low[0], extent.high[0])
+        for y in (extent.low[1], extent.high[1])
+        for z in (extent.low[2], extent.high[2])
+    ]
+    distance = 0.5
+    while distance < 50:
+        if all(_inside(c, distance, forward, up) for c in corners):
+            return distance
+        distance *= 1.05
+    return distance
+
+
+def _inside(
+    corner: tuple[float, float, float],
+    distance: float,
+    forward: tuple[float, float, float],
+    up: tuple[float, float, float],
+) -> bool:
+    depth = distance + sum(c * f for c, f in zip(corner, forward, strict=True))
+    if depth <= 0.05:
+        return False
+    rise = sum(c * u for c, u in zip(corner, up, strict=True))
+    return abs(corner[0]) / depth <= HALF_WIDTH_TAN * 0.9 and abs(rise) / depth <= (
+        HALF_HEIGHT_TAN * 0.9
+    )
 
 
 def metres_per_px(framed: Extent | None) -> float:
     """About how many metres of the table one pixel of the Table view shows, at its middle."""
     return eye_distance_m(framed) * VIEW_M_PER_PX
-
-
-def eye_distance_m(framed: Extent | None) -> float:
-    return max(FRAMING * (framed or DEFAULT_TABLE).width_m, 0.8)
 
 
 def table_eye(

@@ -2,9 +2,11 @@
 
 Every relation above `--arrows-above` is an arrow (coloured by kind, from box surface to box
 surface, parallel arrows of one pair stacked a little apart so none hides another); the labels
-of all of them are kept in the data, but the viewer shows only the strongest few, placed above
-the boxes where no label already is. A person reads six labels; forty on top of each other they
-do not.
+of all of them are kept in the data, but the viewer shows only the strongest few. The labels
+the view shows, objects' first, then relations', are placed by `label_spots` where no label
+already is as the eye sees them (the viewer would put each at its box's centre or arrow's
+middle, on top of each other). A person reads six labels; forty on top of each other they do
+not.
 """
 
 from __future__ import annotations
@@ -24,6 +26,9 @@ MAX_ARROWS = 2_000
 200 objects has 70,000 above 0.1, which no one reads and which cost 200 ms a frame."""
 MAX_RELATION_LABELS = 6
 """Labels shown in the view: the strongest relations; the rest are unlabelled arrows."""
+MAX_OBJECT_LABELS = 40
+"""Objects labelled in the view (the first in the frame); the rest keep their label in the data
+(and the viewer's hover): placing labels apart costs a comparison per pair."""
 STACK_M = 0.012
 """How far apart parallel arrows between the same two objects are drawn, upwards."""
 LABEL_LIFT_M = 0.03
@@ -80,7 +85,9 @@ def log_world(
         colours.append(type_colours[name])
     rec.log(
         paths.OBJECTS,
-        rr.Boxes3D(centers=centres, half_sizes=halves, labels=labels, colors=colours),
+        rr.Boxes3D(
+            centers=centres, half_sizes=halves, labels=labels, colors=colours, show_labels=False
+        ),
     )
     index = {item.id: i for i, item in enumerate(objects)}
     shown = [r for r in world.statements(limit=MAX_ARROWS) if r.degree > arrows_above]
@@ -98,26 +105,52 @@ def log_world(
     )
     strongest = shown[:MAX_RELATION_LABELS]
     texts = [f"{r.target} {r.relation} {r.reference} {r.degree:.2f}" for r in strongest]
-    spots = label_spots(
-        centres, halves, pairs[: len(strongest)], texts, labels, metres_per_px=metres_per_px(framed)
+    named = min(len(objects), MAX_OBJECT_LABELS)
+    anchors = [
+        (float(c[0]), float(c[1]), float(c[2] + h[2]) + 0.005)
+        for c, h in zip(centres[:named], halves[:named], strict=True)
+    ]
+    for r, t in pairs[: len(strongest)]:
+        middle = (centres[r] + centres[t]) / 2
+        top = max(centres[r][2] + halves[r][2], centres[t][2] + halves[t][2]) + LABEL_LIFT_M
+        anchors.append((float(middle[0]), float(middle[1]), float(top)))
+    spots = label_spots(anchors, labels[:named] + texts, metres_per_px=metres_per_px(framed))
+    _log_labels(
+        rr,
+        rec,
+        paths.OBJECT_LABELS,
+        spots=spots[:named],
+        texts=labels[:named],
+        colours=colours[:named],
     )
-    rec.log(
-        paths.RELATION_LABELS,
-        rr.Points3D(
-            [spot for spot in spots if spot is not None] or np.zeros((0, 3)),
-            labels=[t for t, spot in zip(texts, spots, strict=True) if spot is not None],
-            colors=[
-                palette.relation_colour(r.relation)
-                for r, spot in zip(strongest, spots, strict=True)
-                if spot is not None
-            ],
-            radii=0.002,
-        ),
-    )
+    kinds = [palette.relation_colour(r.relation) for r in strongest]
+    _log_labels(rr, rec, paths.RELATION_LABELS, spots=spots[named:], texts=texts, colours=kinds)
     features = "\n".join(f"- {f}: {c:.4g}" for f, c in world.individual.items())
     if len(shown) == MAX_ARROWS:
         features += f"\n\n(arrows: the {MAX_ARROWS} strongest relations)"
     rec.log(paths.SCENE, rr.TextDocument(features or "(no features)", media_type="text/markdown"))
+
+
+def _log_labels(
+    rr: Any,
+    rec: Any,
+    entity: str,
+    *,
+    spots: Sequence[tuple[float, float, float] | None],
+    texts: Sequence[str],
+    colours: Sequence[palette.RGB],
+) -> None:
+    """Labels as tiny points at their spots (those that found none are left out)."""
+    kept = [(s, t, c) for s, t, c in zip(spots, texts, colours, strict=True) if s is not None]
+    rec.log(
+        entity,
+        rr.Points3D(
+            [s for s, _, _ in kept] or np.zeros((0, 3)),
+            labels=[t for _, t, _ in kept],
+            colors=[c for _, _, c in kept],
+            radii=0.002,
+        ),
+    )
 
 
 def short(degree: float) -> str:
@@ -157,42 +190,28 @@ def _arrows(centres: Any, halves: Any, pairs: Sequence[tuple[int, int]]) -> tupl
 
 
 def label_spots(
-    centres: Any,
-    halves: Any,
-    pairs: Sequence[tuple[int, int]],
+    anchors: Sequence[tuple[float, float, float]],
     texts: Sequence[str],
-    object_labels: Sequence[str],
     *,
     metres_per_px: float,
+    lines: int = LABEL_LINES,
 ) -> list[tuple[float, float, float] | None]:
-    """Where each relation label goes: above its arrow's middle, raised a line at a time until
-    it overlaps no object label and no label placed before it as the eye sees them (across is
-    x; up on the screen is z, foreshortened by the eye's elevation, plus y, the far side of the
-    table higher up); None for one that finds no free spot within `LABEL_LINES`."""
+    """Where each label goes, in order: at its anchor, or raised a line at a time until it
+    overlaps no label placed before it as the eye sees them (across is x; up on the screen is
+    z, foreshortened by the eye's elevation, plus y, the far side of the table higher up);
+    None for one that finds no free spot within `lines`."""
     elevation = math.radians(ELEVATION_DEG)
     line_m = LINE_PX * metres_per_px
-
-    def up(point: Any) -> float:
-        return float(point[2] * math.cos(elevation) + point[1] * math.sin(elevation))
-
-    taken = [
-        (float(c[0]), up(c), len(text) * CHAR_PX * metres_per_px)
-        for c, text in zip(centres, object_labels, strict=True)
-    ]
+    taken: list[tuple[float, float, float]] = []  # (across, up, width) of each placed label
     spots: list[tuple[float, float, float] | None] = []
-    for (r, t), text in zip(pairs, texts, strict=True):
-        middle = (centres[r] + centres[t]) / 2
-        top = max(centres[r][2] + halves[r][2], centres[t][2] + halves[t][2]) + LABEL_LIFT_M
+    for (x, y, base), text in zip(anchors, texts, strict=True):
         width = len(text) * CHAR_PX * metres_per_px
         spot = None
-        for step in range(LABEL_LINES):
-            z = top + step * line_m / math.cos(elevation)
-            height = up((middle[0], middle[1], z))
-            if all(
-                abs(x - middle[0]) >= (w + width) / 2 or abs(h - height) >= line_m
-                for x, h, w in taken
-            ):
-                spot = (float(middle[0]), float(middle[1]), float(z))
+        for step in range(lines):
+            z = base + step * line_m / math.cos(elevation)
+            height = z * math.cos(elevation) + y * math.sin(elevation)
+            if all(abs(a - x) >= (w + width) / 2 or abs(h - height) >= line_m for a, h, w in taken):
+                spot = (float(x), float(y), float(z))
                 taken.append((spot[0], height, width))
                 break
         spots.append(spot)
