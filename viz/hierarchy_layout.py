@@ -46,6 +46,30 @@ class Box:
         )
 
 
+class Placed:
+    """Boxes already placed, bucketed on a grid so that a new box is checked only against its
+    neighbours (a graph of a thousand scenes would otherwise cost seconds per change)."""
+
+    CELL = 200.0
+
+    def __init__(self) -> None:
+        self._cells: dict[tuple[int, int], list[Box]] = {}
+
+    def _keys(self, box: Box) -> list[tuple[int, int]]:
+        low_x, high_x = int((box.x - box.w / 2) // self.CELL), int((box.x + box.w / 2) // self.CELL)
+        low_y, high_y = int((box.y - box.h / 2) // self.CELL), int((box.y + box.h / 2) // self.CELL)
+        return [(i, j) for i in range(low_x, high_x + 1) for j in range(low_y, high_y + 1)]
+
+    def add(self, box: Box) -> None:
+        for key in self._keys(box):
+            self._cells.setdefault(key, []).append(box)
+
+    def free(self, box: Box) -> bool:
+        return not any(
+            box.overlaps(other) for key in self._keys(box) for other in self._cells.get(key, ())
+        )
+
+
 def label_box(text: str, at: Point) -> Box:
     return Box(at[0], at[1], len(text) * CHAR_W + PAD_W, LABEL_H)
 
@@ -90,26 +114,27 @@ def degree_spots(
     edges: Sequence[tuple[str, str, str]],
 ) -> list[Point | None]:
     """For each (sub, sup, label text) edge, strongest first, where its label goes, or None."""
-    taken = [label_box(name, at) for name, at in positions.items()]
+    taken = Placed()
+    for name, at in positions.items():
+        taken.add(label_box(name, at))
     spots: list[Point | None] = []
     for n, (sub, sup, text) in enumerate(edges):
         spot = None
         if n < MAX_LABELLED_EDGES:
             spot = _free_spot(positions[sub], positions[sup], text, taken)
         if spot is not None:
-            taken.append(label_box(text, spot))
+            taken.add(label_box(text, spot))
         spots.append(spot)
     return spots
 
 
-def _free_spot(a: Point, b: Point, text: str, taken: list[Box]) -> Point | None:
+def _free_spot(a: Point, b: Point, text: str, taken: Placed) -> Point | None:
     dx, dy = b[0] - a[0], b[1] - a[1]
     length = max((dx * dx + dy * dy) ** 0.5, 1e-9)
     across = (-dy / length, dx / length)
     for along in ALONG:
         for offset in ACROSS:
             spot = (a[0] + along * dx + offset * across[0], a[1] + along * dy + offset * across[1])
-            box = label_box(text, spot)
-            if not any(box.overlaps(other) for other in taken):
+            if taken.free(label_box(text, spot)):
                 return spot
     return None
