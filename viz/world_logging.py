@@ -159,34 +159,38 @@ def short(degree: float) -> str:
     return text[1:] if text.startswith("0.") else text
 
 
-def _surface_reach(half: Any, direction: Any) -> float:
-    """From a box's centre along unit `direction`, the distance to its surface."""
+def _surface_reach(halves: Any, directions: Any) -> Any:
+    """From boxes' centres along unit `directions` (one row each), the distance to the surface."""
     with np.errstate(divide="ignore"):
-        reach = np.where(np.abs(direction) > 1e-9, half / np.abs(direction), np.inf)
-    return float(reach.min())
+        reach = np.where(np.abs(directions) > 1e-9, halves / np.abs(directions), np.inf)
+    return reach.min(axis=1)
 
 
 def _arrows(centres: Any, halves: Any, pairs: Sequence[tuple[int, int]]) -> tuple[Any, Any]:
-    """Arrows from surface to surface; the k-th arrow of one pair raised k stacking steps."""
-    origins, vectors = np.zeros((len(pairs), 3)), np.zeros((len(pairs), 3))
+    """Arrows from surface to surface (centre to centre for boxes too close for a gap); the
+    k-th arrow of one pair raised k stacking steps."""
+    if not pairs:
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    index = np.array(pairs, dtype=int).reshape(-1, 2)
+    starts, ends = centres[index[:, 0]], centres[index[:, 1]]
+    spans = ends - starts
+    lengths = np.linalg.norm(spans, axis=1)
+    directions = np.divide(
+        spans, lengths[:, None], out=np.zeros_like(spans), where=lengths[:, None] > 1e-9
+    )
+    near_end = _surface_reach(halves[index[:, 0]], directions)
+    far_end = _surface_reach(halves[index[:, 1]], directions)
+    apart = (lengths > 1e-9) & (near_end + far_end < lengths * 0.9)  # only the gap is drawn
+    starts = np.where(apart[:, None], starts + directions * near_end[:, None], starts)
+    ends = np.where(apart[:, None], ends - directions * far_end[:, None], ends)
     seen: dict[frozenset[int], int] = {}
+    lifts = np.zeros(len(pairs))
     for n, (r, t) in enumerate(pairs):
-        start, end = centres[r].copy(), centres[t].copy()
-        span = end - start
-        length = float(np.linalg.norm(span))
-        if length > 1e-9:
-            direction = span / length
-            near_end, far_end = (
-                _surface_reach(halves[r], direction),
-                _surface_reach(halves[t], direction),
-            )
-            if near_end + far_end < length * 0.9:  # boxes apart: only the gap is drawn
-                start, end = start + direction * near_end, end - direction * far_end
-        k = seen.get(frozenset((r, t)), 0)
-        seen[frozenset((r, t))] = k + 1
-        lift = np.array([0.0, 0.0, STACK_M * k])
-        origins[n], vectors[n] = start + lift, end - start
-    return origins, vectors
+        key = frozenset((r, t))
+        lifts[n] = seen.get(key, 0)
+        seen[key] = int(lifts[n]) + 1
+    starts = starts + np.outer(lifts * STACK_M, (0.0, 0.0, 1.0))
+    return starts, ends - starts + np.outer(lifts * STACK_M, (0.0, 0.0, 1.0))
 
 
 def label_spots(
