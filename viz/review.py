@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import shutil
@@ -60,12 +61,16 @@ def serve_web(recording: Path, *, port: int) -> int:
     print(f"serving {recording} at http://{LOOPBACK}:{port} (Ctrl-C stops)", file=sys.stderr)
     environment = {**os.environ, "CI": "1"}  # rerun sends no usage data when CI is set
     try:
-        process = subprocess.Popen(command, env=environment)
+        # its own process group: the `rerun` script starts the viewer binary as a child of its
+        # own, and stopping must reach both
+        process = subprocess.Popen(command, env=environment, start_new_session=True)
     except OSError as error:
         print(f"scenechat: cannot start the rerun viewer ({error.strerror})", file=sys.stderr)
         return 2
-    # The viewer must not outlive us, however we are stopped (Ctrl-C, or a SIGTERM).
-    previous = signal.signal(signal.SIGTERM, lambda *_: process.send_signal(signal.SIGINT))
+    # The viewer must not outlive us, however we are stopped (Ctrl-C, or a SIGTERM): a SIGTERM
+    # ends the wait as Ctrl-C does, and `_stop` then asks rerun to stop and kills it if it does
+    # not (started in the background of a shell, it ignores SIGINT and would run on for ever).
+    previous = signal.signal(signal.SIGTERM, _interrupted)
     try:
         return process.wait()
     except KeyboardInterrupt:
@@ -75,16 +80,21 @@ def serve_web(recording: Path, *, port: int) -> int:
         signal.signal(signal.SIGTERM, previous)
 
 
+def _interrupted(*_: object) -> None:
+    raise KeyboardInterrupt
+
+
 def _stop(process: subprocess.Popen[bytes]) -> None:
-    """rerun's servers stop on Ctrl-C (SIGINT), not on SIGTERM; kill one that lingers."""
-    if process.poll() is not None:
-        return
-    process.send_signal(signal.SIGINT)
-    try:
+    """rerun's servers stop on Ctrl-C (SIGINT), not on SIGTERM: the group gets SIGINT, and
+    what is left of it 5 s later (a server ignoring SIGINT, as it does when a shell started
+    scenechat in the background) gets SIGKILL, so that no viewer outlives us."""
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(process.pid, signal.SIGINT)
+    with contextlib.suppress(subprocess.TimeoutExpired):
         process.wait(timeout=5)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
 
 
 def _print_classes(recording: Path, entities: list[str]) -> None:
