@@ -286,6 +286,7 @@ class DialogueManager:
             degrees=self.context.degrees(),
             knowledge_changed=changed,
             class_of=self.memory.scene_class,
+            threshold=self.memory.settings.threshold,
         )
         for observer in list(self._observers):
             try:

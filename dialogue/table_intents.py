@@ -16,7 +16,8 @@ from scenechat.dialogue.questions import ConfirmReading
 from scenechat.dialogue.request import EditAction, Request
 from scenechat.dialogue.turn import Turn
 from scenechat.grounding import Resolution, demo_frame, resolve
-from scenechat.grounding.editing import STEP_M, with_moved, with_object, with_placed, without
+from scenechat.grounding.editing import STEP_M, moved, with_object, with_placed, without
+from scenechat.grounding.errors import EditRefusedError
 
 
 def describe(ctx: Context, utterance: str, _: Request) -> Turn:
@@ -140,7 +141,10 @@ def _put(ctx: Context, utterance: str, request: Request) -> Turn:
         if isinstance(referred, Turn):
             return referred
         landmark = referred[0]
-    frame, new = with_object(ctx.world.frame, type_name, relation=relation, landmark=landmark)
+    try:
+        frame, new = with_object(ctx.world.frame, type_name, relation=relation, landmark=landmark)
+    except EditRefusedError as refused:
+        return ctx.turn(utterance, "edit", f"I cannot put a {type_name.lower()}: {refused}.")
     ctx.set_frame(frame)
     where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
     return _edited(ctx, utterance, f"I put a {type_name.lower()} ({new}){where}.")
@@ -158,8 +162,15 @@ def _move(ctx: Context, utterance: str, request: Request) -> Turn:
         return object_id
     direction = request.direction or "left"
     distance_m = request.distance_cm / 100 if request.distance_cm else STEP_M
-    ctx.set_frame(with_moved(ctx.world.frame, object_id, direction, distance_m=distance_m))
-    return _edited(ctx, utterance, f"I moved {object_id} {direction} by {distance_m * 100:.0f} cm.")
+    try:
+        move = moved(ctx.world.frame, object_id, direction, distance_m=distance_m)
+    except EditRefusedError as refused:
+        return ctx.turn(utterance, "edit", str(refused))
+    ctx.set_frame(move.frame)
+    done = f"I moved {object_id} {direction} by {move.distance_m * 100:.0f} cm"
+    if move.blocked_by is not None:  # stopped short rather than into another box
+        done += f" (not {distance_m * 100:.0f}: {move.blocked_by} is in the way)"
+    return _edited(ctx, utterance, done + ".")
 
 
 def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
@@ -175,7 +186,11 @@ def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
     if landmark == object_id:
         onto = {"above": "onto", "below": "under"}.get(relation, place)
         return ctx.turn(utterance, "edit", f"I cannot put {object_id} {onto} itself.")
-    ctx.set_frame(with_placed(ctx.world.frame, object_id, relation=relation, landmark=landmark))
+    try:
+        frame = with_placed(ctx.world.frame, object_id, relation=relation, landmark=landmark)
+    except EditRefusedError as refused:
+        return ctx.turn(utterance, "edit", f"I cannot move {object_id}: {refused}.")
+    ctx.set_frame(frame)
     return _edited(ctx, utterance, f"I moved {object_id} {place} {landmark}.")
 
 

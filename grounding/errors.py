@@ -23,3 +23,7 @@ class MiddlewareError(GroundingError, OSError):
 
 class NoPerceptsYetError(GroundingError, LookupError):
     """No frame has come from a live source within the wait; names the topic and endpoint."""
+
+
+class EditRefusedError(GroundingError, ValueError):
+    """A demo-table edit that would leave two boxes inside each other; nothing was changed."""

@@ -45,7 +45,7 @@ import numpy.typing as npt
 FloatArray = npt.NDArray[np.float64]
 
 COINCIDENT_M = 1e-9
-"""Horizontal offsets shorter than this have no direction."""
+"""Offsets shorter than this count as none: horizontally no direction, vertically level."""
 DEAD_ZONE_RAD = 1e-12
 """Directions this close to a right angle count as the right angle: turning the offsets by the
 observer's yaw leaves ~1e-16 rad of rounding there, which must not become a relation."""
@@ -89,7 +89,9 @@ def above_degrees(positions_in_table_m: npt.ArrayLike, half_sizes_m: npt.ArrayLi
     overlap = _footprint_overlap(centres[:, :2], halves[:, :2])
     degrees = np.zeros_like(overlap)
     r, t = np.nonzero(overlap)  # footprints rarely overlap: work on those pairs only
-    rise = (centres[t, 2] - centres[r, 2]) / (halves[r, 2] + halves[t, 2])
+    dz = centres[t, 2] - centres[r, 2]
+    dz = np.where(np.abs(dz) < COINCIDENT_M, 0.0, dz)  # below a nanometre: level, not above
+    rise = dz / (halves[r, 2] + halves[t, 2])
     degrees[r, t] = overlap[r, t] * np.clip(rise, 0.0, 1.0)
     np.fill_diagonal(degrees, 0.0)
     return degrees
@@ -218,7 +220,8 @@ def _close_pairs(centres: FloatArray, halves: FloatArray) -> _ClosePairs:
     sides = np.minimum(sides, 2 * np.minimum(halves_a[:2], halves_b[:2]))
     smaller = 4.0 * np.minimum(halves_a[0] * halves_a[1], halves_b[0] * halves_b[1])
     overlap = np.clip(sides[0] * sides[1] / smaller, 0.0, 1.0)
-    rise = signed[2] / extents[2]
+    level = np.abs(signed[2]) < COINCIDENT_M  # below a nanometre: level, not above
+    rise = np.where(level, 0.0, signed[2]) / extents[2]
     near = np.zeros((n, n))
     near[a, b] = near_pairs
     near[b, a] = near_pairs
