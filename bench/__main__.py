@@ -19,12 +19,23 @@ def main() -> int:
     parser.add_argument(
         "--only",
         nargs="+",
-        choices=["scale", "m1", "reference", "recording", "latency", "session", "ros"],
+        choices=[
+            "scale",
+            "m1",
+            "reference",
+            "recording",
+            "latency",
+            "session",
+            "ros",
+            "understanding",
+        ],
         help="run only these groups",
     )
     parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
     options = parser.parse_args()
-    groups = options.only or ["scale", "m1", "reference", "recording", "latency", "session"]
+    groups = options.only or [
+        "scale", "m1", "reference", "recording", "latency", "session", "understanding"
+    ]  # fmt: skip
     report: dict[str, Any] = {
         "machine": {
             "python": sys.version.split()[0],
@@ -62,6 +73,10 @@ def main() -> int:
         from bench import ros  # noqa: PLC0415 - needs the optional ros extra
 
         report["ros"] = ros.run(quick=options.quick)
+    if "understanding" in groups:
+        from bench import understanding  # noqa: PLC0415
+
+        report["understanding"] = understanding.run()
     if options.json:
         Path(options.json).write_text(
             json.dumps(report, indent=2, default=_plain), encoding="utf-8"

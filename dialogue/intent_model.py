@@ -96,6 +96,8 @@ class IntentModel:
             f: (np.array(r, dtype=np.int64), np.array(v)) for f, (r, v) in postings.items()
         }
         self._examples = total
+        self._unit = {f: _weight(f, 1) * idf for f, idf in self._idf.items() if f in self._postings}
+        """A feature's weight when it occurs once, as it nearly always does in an utterance."""
 
     @property
     def intents(self) -> tuple[Intent, ...]:
@@ -114,16 +116,22 @@ class IntentModel:
         return Scores(tuple((self._intents[k], float(mean[k])) for k in order))
 
     def _similarities(self, counts: Counter[str]) -> FloatArray:
-        vector = {f: _weight(f, n) * self._idf[f] for f, n in counts.items() if f in self._postings}
-        norm = math.sqrt(sum(v * v for v in vector.values()))
-        if norm == 0.0:
+        unit = self._unit
+        vector = {
+            f: unit[f] if n == 1 else _weight(f, n) * self._idf[f]
+            for f, n in counts.items()
+            if f in unit
+        }
+        if not vector:
             return np.zeros(self._examples)
-        rows = [self._postings[f][0] for f in vector]
-        values = [self._postings[f][1] * (v / norm) for f, v in vector.items()]
-        weights = np.concatenate(values)
-        return np.bincount(np.concatenate(rows), weights=weights, minlength=self._examples).astype(
-            np.float64
-        )
+        weights = np.fromiter(vector.values(), dtype=np.float64, count=len(vector))
+        norm = math.sqrt(float(weights @ weights))
+        postings = [self._postings[f] for f in vector]
+        rows = np.concatenate([r for r, _ in postings])
+        lengths = [len(r) for r, _ in postings]
+        query = np.repeat(weights / norm, lengths)
+        values = np.concatenate([v for _, v in postings]) * query
+        return np.bincount(rows, weights=values, minlength=self._examples).astype(np.float64)
 
 
 def trained(pairs: Iterable[tuple[str, Intent]]) -> IntentModel:

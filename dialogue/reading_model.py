@@ -68,6 +68,7 @@ class Names:
     by_first: dict[str, tuple[tuple[str, ...], ...]]
     words: frozenset[str]
     folded: dict[str, str]
+    folded_names: tuple[str, ...]
 
 
 @lru_cache(maxsize=4)
@@ -82,6 +83,7 @@ def name_index(names: tuple[str, ...]) -> Names:
         {k: tuple(sorted(v, key=len, reverse=True)) for k, v in index.items()},
         frozenset(w for seqs in index.values() for seq in seqs for w in seq),
         {name.casefold(): name for name in names},
+        tuple(name.casefold() for name in names),
     )
 
 

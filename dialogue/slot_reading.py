@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 import threading
+from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cache
@@ -31,6 +32,12 @@ EDGE_FILLERS = frozenset(
 """Words that are never the first or last word of a name or an object phrase."""
 SWALLOWED_COST = 0.75
 """What a word of the language inside a name or object phrase costs a template's fit."""
+LEADING_WORDS = frozenset(
+    {"scene", "setup", "arrangement", "layout", "called", "named", "one", "thing"}
+)
+"""Words before a name that are not part of it ("the scene called library", "this setup the
+office desk"), unless they are all there is."""
+PRONOUNS = frozenset({"it", "this", "that", "them", "these", "those", "one", "here", "there"})
 TRAILING_PHRASES = (
     ("for", "me"),
     ("from", "memory"),
@@ -45,6 +52,13 @@ TRAILING_PHRASES = (
     ("for", "you"),
     ("entirely",),
     ("thing",),
+    ("at", "all"),
+    ("from", "now", "on"),
+    ("instead",),
+    ("right", "now"),
+    ("end", "up"),
+    ("go",),
+    ("on", "the", "table"),
 )
 DIRECTIONS: Mapping[str, str] = {
     "left": "left",
@@ -158,14 +172,45 @@ def _template(form: Form, marked: str) -> Template | None:
 _COMPILING = threading.Lock()
 
 
-def templates() -> dict[str, tuple[Template, ...]]:
+def templates() -> dict[str, IntentTemplates]:
     """Every intent's templates, the most specific first (compiled once, by one thread)."""
     with _COMPILING:
         return _compiled()
 
 
+@dataclass(frozen=True, slots=True)
+class IntentTemplates:
+    """One intent's templates, most specific first, indexed by the rarest word each needs:
+    an utterance is tried against the few whose key word it has, not against them all."""
+
+    ordered: tuple[Template, ...]
+    by_word: Mapping[str, tuple[int, ...]]
+    keyless: tuple[int, ...]
+
+    def candidates(self, present: frozenset[str]) -> list[Template]:
+        picks = set(self.keyless)
+        for word in present:
+            picks.update(self.by_word.get(word, ()))
+        return [self.ordered[k] for k in sorted(picks)]
+
+
+def _indexed(ordered: list[Template]) -> IntentTemplates:
+    frequency = Counter(word for made in ordered for word in made.needs)
+    by_word: dict[str, list[int]] = {}
+    keyless = []
+    for k, made in enumerate(ordered):
+        if made.needs:
+            key = min(made.needs, key=lambda word: (frequency[word], word))
+            by_word.setdefault(key, []).append(k)
+        else:
+            keyless.append(k)
+    return IntentTemplates(
+        tuple(ordered), {w: tuple(ks) for w, ks in by_word.items()}, tuple(keyless)
+    )
+
+
 @cache
-def _compiled() -> dict[str, tuple[Template, ...]]:
+def _compiled() -> dict[str, IntentTemplates]:
     found: dict[str, Template] = {}
     for form in forms():
         for example in form.examples:
@@ -175,7 +220,7 @@ def _compiled() -> dict[str, tuple[Template, ...]]:
     by_intent: dict[str, list[Template]] = {}
     for made in sorted(found.values(), key=lambda t: -t.literal_words):
         by_intent.setdefault(made.form.intent, []).append(made)
-    return {intent: tuple(made) for intent, made in by_intent.items()}
+    return {intent: _indexed(made) for intent, made in by_intent.items()}
 
 
 def read_slots(
@@ -189,9 +234,10 @@ def read_slots(
     present = frozenset(text.split())
     best: dict[str, SlotReading] = {}
     for intent in intents:
+        known = templates().get(intent)
         reading = _best_reading(
             wording,
-            templates().get(intent, ()),
+            known.candidates(present) if known is not None else [],
             text,
             starts,
             kept,
@@ -271,9 +317,15 @@ def _slots(
 
 
 def _trimmed(wording: Wording, indices: list[int]) -> str | None:
-    """The typed words at `indices`, without articles and fillers at either end."""
+    """The typed words at `indices`, without articles and fillers at either end, up to a
+    clause's comma ("a breakfast table, please remember it"); never only a pronoun."""
+    indices = _first_clause(wording, indices)
     words = [wording.words[i].text for i in indices]
-    while words and (words[0] in ARTICLES | DEMONSTRATIVES or words[0] in EDGE_FILLERS):
+    while words and (
+        words[0] in ARTICLES | DEMONSTRATIVES
+        or words[0] in EDGE_FILLERS
+        or (words[0] in LEADING_WORDS and len(words) > 1)
+    ):
         words, indices = words[1:], indices[1:]
     trimmed = True
     while words and trimmed:
@@ -283,10 +335,19 @@ def _trimmed(wording: Wording, indices: list[int]) -> str | None:
         for tail in TRAILING_PHRASES:
             if len(words) > len(tail) and tuple(words[-len(tail) :]) == tail:
                 words, indices, trimmed = words[: -len(tail)], indices[: -len(tail)], True
-    if not indices:
+    if not indices or (len(words) == 1 and words[0] in PRONOUNS):
         return None
-    typed = wording.span(indices[0], indices[-1])
-    return typed.strip(" \"'`\u201c\u201d\u2018\u2019?!.,;:")
+    typed = wording.span(indices[0], indices[-1]).strip(" \"'`\u201c\u201d\u2018\u2019?!.,;:")
+    return typed[:-2] if typed.endswith(("'s", "\u2019s")) and len(typed) > 2 else typed
+
+
+def _first_clause(wording: Wording, indices: list[int]) -> list[int]:
+    """The words up to the first comma or semicolon typed between them."""
+    for k in range(1, len(indices)):
+        between = wording.typed[wording.words[indices[k - 1]].end : wording.words[indices[k]].start]
+        if "," in between or ";" in between:
+            return indices[:k]
+    return indices
 
 
 def _word_slot(name: str, value: str) -> dict[str, Any]:

@@ -99,7 +99,7 @@ def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) ->
     likely = [intent for intent, _ in scores.ranked[:4]]
     slot_readings = read_slots(wording, likely, language=language())
     scores = _with_names_placed(scores, slot_readings, wording, known, thing_words)
-    ranked = _ranked(scores, slot_readings, names=tuple(names), things=thing_words)
+    ranked = _ranked(scores, slot_readings, names=known, things=thing_words)
     best = _request(ranked[0], slot_readings, wording)
     if not slot_readings and (short := _short_of(wording, likely)) is not None:
         return Reading(Request(short, confidence=ASK_BELOW, corrected=best.corrected))
@@ -137,15 +137,16 @@ def _with_names_placed(
     return Scores(tuple(sorted(rescored.items(), key=lambda item: -item[1])))
 
 
-def _names_known(reading: SlotReading, names: tuple[str, ...]) -> bool:
-    said = [str(reading.slots[s]) for s in ("name", "other") if s in reading.slots]
-    if not said:
+def _names_known(reading: SlotReading, known: Names) -> bool:
+    said = [str(reading.slots[s]).casefold() for s in ("name", "other") if s in reading.slots]
+    if all(s in known.folded for s in said):
         return True
     from rapidfuzz import fuzz, process  # noqa: PLC0415 - loaded with the first name said
 
     return all(
-        process.extractOne(s, names, scorer=fuzz.WRatio, processor=str.casefold,
-                           score_cutoff=KNOWN_NAME_SCORE) is not None
+        s in known.folded
+        or process.extractOne(s, known.folded_names, scorer=fuzz.ratio,
+                              score_cutoff=KNOWN_NAME_SCORE) is not None
         for s in said
     )  # fmt: skip
 
@@ -167,7 +168,7 @@ def _ranked(
     scores: Scores,
     slot_readings: dict[str, SlotReading],
     *,
-    names: tuple[str, ...],
+    names: Names,
     things: frozenset[str],
 ) -> list[tuple[Intent, float]]:
     """Intents by evidence: the model's score, a matching template counting for its intent, a

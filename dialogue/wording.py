@@ -13,7 +13,8 @@ import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
-_TOKEN = re.compile(r"[^\W_]+(?:['\u2019.-][^\W_]+)*", re.UNICODE)
+_TOKEN = re.compile(r"\d+(?:\.\d+)?(?=[^\W\d_])|[^\W_]+(?:['\u2019.-][^\W_]+)*", re.UNICODE)
+"""Words, with a number written against its unit ("10cm") taken as two words."""
 
 CONTRACTIONS: Mapping[str, str] = {
     "what's": "what is",
@@ -183,9 +184,11 @@ def _fixed(word: str, language: frozenset[str]) -> str:
 
 def _slip(word: str, candidate: str) -> bool:
     """A short word is corrected only for a slip of the fingers, not a different word: two
-    letters swapped ("thsi", "teh") or one left out ("ths"); "left" is never "lift"."""
+    letters swapped ("thsi", "teh"), one left out ("ths") or typed twice ("whyy"); "left" is
+    never "lift"."""
     if sorted(word) == sorted(candidate):
         return True
-    return len(candidate) == len(word) + 1 and any(
-        candidate[:i] + candidate[i + 1 :] == word for i in range(len(candidate))
+    longer, shorter = (candidate, word) if len(candidate) > len(word) else (word, candidate)
+    return len(longer) == len(shorter) + 1 and any(
+        longer[:i] + longer[i + 1 :] == shorter for i in range(len(longer))
     )
