@@ -120,10 +120,8 @@ class Word:
     end: int
     typed: str
     """The typed word it came from (several plain words share one typed contraction)."""
-
-    @property
-    def corrected(self) -> bool:
-        return self.text != self.typed.casefold() and " " not in self.typed
+    corrected: bool = False
+    """A typo fixed ("thsi" -> "this"); spelling out "let's" or "recognize" is not one."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -159,10 +157,12 @@ def words_of(
         spelt = CONTRACTIONS.get(bare, bare)
         for part in spelt.split(" "):
             word = SPELLINGS.get(part, part)
+            fixed = word
             if fix and " " not in spelt and word not in kept:
-                word = _fixed(word, language)
+                fixed = _fixed(word, language)
             words.extend(
-                Word(piece, match.start(), match.end(), match.group()) for piece in word.split(" ")
+                Word(piece, match.start(), match.end(), match.group(), fixed != word)
+                for piece in fixed.split(" ")
             )
     return Wording(typed, tuple(words))
 
