@@ -15,7 +15,8 @@ from functools import cache, lru_cache
 
 from scenechat.dialogue.intent_model import IntentModel
 from scenechat.dialogue.language import FREE_SLOTS, Example, forms
-from scenechat.dialogue.slot_reading import ARTICLES, DIRECTIONS, NUMBERS
+from scenechat.dialogue.slot_reading import ARTICLES
+from scenechat.dialogue.slot_values import DIRECTIONS, NUMBERS
 from scenechat.dialogue.wording import Wording, words_of
 from scenechat.grounding.referring import RELATION_PHRASES
 

@@ -18,8 +18,8 @@ from functools import cache
 from typing import Any
 
 from scenechat.dialogue.language import FREE_SLOTS, Form, forms
+from scenechat.dialogue.slot_values import SLOT_PATTERNS, word_slot
 from scenechat.dialogue.wording import Wording, words_of
-from scenechat.grounding.referring import RELATION_PHRASES
 
 ARTICLES = frozenset({"a", "an", "the", "my", "our", "your"})
 """Words a template takes any of in their place ("this is a desk", "this is the desk")."""
@@ -38,6 +38,45 @@ LEADING_WORDS = frozenset(
 """Words before a name that are not part of it ("the scene called library", "this setup the
 office desk"), unless they are all there is."""
 PRONOUNS = frozenset({"it", "this", "that", "them", "these", "those", "one", "here", "there"})
+FUNCTION_WORDS = (
+    ARTICLES
+    | DEMONSTRATIVES
+    | PRONOUNS
+    | frozenset(
+        {
+            "is",
+            "are",
+            "was",
+            "be",
+            "to",
+            "of",
+            "in",
+            "on",
+            "at",
+            "for",
+            "with",
+            "and",
+            "or",
+            "me",
+            "you",
+            "i",
+            "we",
+            "what",
+            "where",
+            "which",
+            "who",
+            "how",
+            "do",
+            "does",
+            "did",
+            "can",
+            "could",
+            "would",
+            "will",
+        }
+    )
+)
+"""A name or object phrase of these words alone names nothing."""
 TRAILING_PHRASES = (
     ("for", "me"),
     ("from", "memory"),
@@ -60,44 +99,6 @@ TRAILING_PHRASES = (
     ("go",),
     ("on", "the", "table"),
 )
-DIRECTIONS: Mapping[str, str] = {
-    "left": "left",
-    "to the left": "left",
-    "right": "right",
-    "to the right": "right",
-    "forward": "forward",
-    "ahead": "forward",
-    "away": "forward",
-    "further away": "forward",
-    "farther away": "forward",
-    "away from me": "forward",
-    "back": "back",
-    "backwards": "back",
-    "closer": "back",
-    "towards me": "back",
-    "nearer": "back",
-    "up": "up",
-    "down": "down",
-}
-NUMBERS: Mapping[str, float] = {
-    "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
-    "nine": 9, "ten": 10, "fifteen": 15, "twenty": 20, "thirty": 30, "forty": 40,
-    "fifty": 50, "first": 1, "second": 2, "third": 3, "a": 1, "an": 1,
-}  # fmt: skip
-
-
-def _alternatives(phrases: Sequence[str]) -> str:
-    return "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
-
-
-_NUMBER = r"\d+(?:\.\d+)?|" + _alternatives(list(NUMBERS))
-_SLOT_PATTERNS: Mapping[str, str] = {
-    "relation": _alternatives([p for p, _ in RELATION_PHRASES]),
-    "direction": _alternatives(list(DIRECTIONS)),
-    "scene_number": r"s?[123]|one|two|three|first|second|third",
-    "distance_cm": _NUMBER,
-    "distance_m": _NUMBER,
-}
 
 
 @dataclass(frozen=True, slots=True)
@@ -151,7 +152,7 @@ def _template(form: Form, marked: str) -> Template | None:
             if name in seen:
                 return None
             seen.add(name)
-            body = _SLOT_PATTERNS.get(name, r".+?")
+            body = SLOT_PATTERNS.get(name, r".+?")
             guard = _NO_ARTICLE if strict and name in FREE_SLOTS else ""
             pieces.append(rf"{guard}(?P<{name}>{body}) ")
             continue
@@ -312,7 +313,7 @@ def _slots(
                 return None
             slots[name] = cut
         else:
-            slots.update(_word_slot(name, value))
+            slots.update(word_slot(name, value))
     return slots
 
 
@@ -335,8 +336,8 @@ def _trimmed(wording: Wording, indices: list[int]) -> str | None:
         for tail in TRAILING_PHRASES:
             if len(words) > len(tail) and tuple(words[-len(tail) :]) == tail:
                 words, indices, trimmed = words[: -len(tail)], indices[: -len(tail)], True
-    if not indices or (len(words) == 1 and words[0] in PRONOUNS):
-        return None
+    if not indices or all(word in FUNCTION_WORDS for word in words):
+        return None  # "where is the": no object named yet
     typed = wording.span(indices[0], indices[-1]).strip(" \"'`\u201c\u201d\u2018\u2019?!.,;:")
     return typed[:-2] if typed.endswith(("'s", "\u2019s")) and len(typed) > 2 else typed
 
@@ -348,17 +349,3 @@ def _first_clause(wording: Wording, indices: list[int]) -> list[int]:
         if "," in between or ";" in between:
             return indices[:k]
     return indices
-
-
-def _word_slot(name: str, value: str) -> dict[str, Any]:
-    if name == "relation":
-        return {"relation": dict(RELATION_PHRASES)[value]}
-    if name == "direction":
-        return {"direction": DIRECTIONS[value]}
-    number = float(value) if value[0].isdigit() else NUMBERS.get(value, 1.0)
-    if name == "scene_number":
-        digits = value.lstrip("s")
-        return {"scene_number": int(digits) if digits.isdigit() else int(NUMBERS[value])}
-    if name == "distance_m":
-        return {"distance_cm": number * 100.0}
-    return {"distance_cm": number}

@@ -1,0 +1,66 @@
+"""The small vocabularies some slots are read in: places, directions, numbers, scene numbers.
+
+A template matches these slots only with a word of their vocabulary, and reads the word as its
+value: "to the left of" as `left_of`, "closer" as `back`, "thirty" as 30, "0.2 m" as 20 cm.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from scenechat.grounding.referring import RELATION_PHRASES
+
+DIRECTIONS: Mapping[str, str] = {
+    "left": "left",
+    "to the left": "left",
+    "right": "right",
+    "to the right": "right",
+    "forward": "forward",
+    "ahead": "forward",
+    "away": "forward",
+    "further away": "forward",
+    "farther away": "forward",
+    "away from me": "forward",
+    "back": "back",
+    "backwards": "back",
+    "closer": "back",
+    "towards me": "back",
+    "nearer": "back",
+    "up": "up",
+    "down": "down",
+}
+NUMBERS: Mapping[str, float] = {
+    "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+    "nine": 9, "ten": 10, "fifteen": 15, "twenty": 20, "thirty": 30, "forty": 40,
+    "fifty": 50, "first": 1, "second": 2, "third": 3, "a": 1, "an": 1,
+}  # fmt: skip
+
+
+def _alternatives(phrases: Sequence[str]) -> str:
+    return "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
+
+
+_NUMBER = r"\d+(?:\.\d+)?|" + _alternatives(list(NUMBERS))
+SLOT_PATTERNS: Mapping[str, str] = {
+    "relation": _alternatives([p for p, _ in RELATION_PHRASES]),
+    "direction": _alternatives(list(DIRECTIONS)),
+    "scene_number": r"s?[123]|one|two|three|first|second|third",
+    "distance_cm": _NUMBER,
+    "distance_m": _NUMBER,
+}
+
+
+def word_slot(name: str, value: str) -> dict[str, Any]:
+    if name == "relation":
+        return {"relation": dict(RELATION_PHRASES)[value]}
+    if name == "direction":
+        return {"direction": DIRECTIONS[value]}
+    number = float(value) if value[0].isdigit() else NUMBERS.get(value, 1.0)
+    if name == "scene_number":
+        digits = value.lstrip("s")
+        return {"scene_number": int(digits) if digits.isdigit() else int(NUMBERS[value])}
+    if name == "distance_m":
+        return {"distance_cm": number * 100.0}
+    return {"distance_cm": number}
