@@ -15,9 +15,9 @@ import argparse
 import importlib.metadata
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TextIO
+from typing import TextIO, TypeVar
 
 from scenechat import paths
 from scenechat.chat import chat
@@ -29,6 +29,7 @@ from scenechat.memory import IN_MEMORY, SceneMemory, write_knowledge_base
 from scenechat.reasoner import ScenechatError
 from scenechat.session import LiveOptions, Percepts, Session
 
+N = TypeVar("N", int, float)
 USAGE_ERROR = 2
 EXPECTATION_FAILED = 1
 COMMANDS = ("chat", "run", "review", "export", "serve")
@@ -173,34 +174,26 @@ def _report(result: ScriptResult) -> int:
     return len(result.failures)
 
 
-def _unit_interval(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number in (0, 1], got {text!r}") from None
-    if not 0.0 < value <= 1.0:
-        raise argparse.ArgumentTypeError(f"expected a number in (0, 1], got {text!r}")
-    return value
+def _option_value(
+    parse: Callable[[str], N], accept: Callable[[N], bool], expected: str
+) -> Callable[[str], N]:
+    """An argparse type: `parse`, then `accept`, else "expected ..., got ..."."""
+
+    def checked(text: str) -> N:
+        try:
+            value = parse(text)
+        except ValueError:
+            value = None
+        if value is None or not accept(value):
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
+        return value
+
+    return checked
 
 
-def _degree(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a degree in [0, 1], got {text!r}") from None
-    if not 0.0 <= value <= 1.0:
-        raise argparse.ArgumentTypeError(f"expected a degree in [0, 1], got {text!r}")
-    return value
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}")
-    return value
+_unit_interval = _option_value(float, lambda v: 0.0 < v <= 1.0, "a number in (0, 1]")
+_degree = _option_value(float, lambda v: 0.0 <= v <= 1.0, "a degree in [0, 1]")
+_count = _option_value(int, lambda v: v >= 0, "a whole number >= 0")
 
 
 def _seconds(text: str) -> float:
