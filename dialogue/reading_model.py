@@ -1,8 +1,8 @@
-"""What the reader compares with: the intent model, the language's words, placeholders.
+"""What the reader compares with: the intent model, the language's words, stand-ins.
 
 Built from language.toml once per process (a few tens of milliseconds, `warm_up` does it on
 a background thread at start). Learned scene names, object words and numbers become
-placeholders on both sides, so "delete the breakfast table" (a scene the robot knows) and
+stand-in words on both sides, so "delete the breakfast table" (a scene the robot knows) and
 "delete the red mug" (an object) look like what they are, whatever the names.
 """
 
@@ -88,15 +88,15 @@ def name_index(names: tuple[str, ...]) -> Names:
     )
 
 
-def placeholders(
+def delexicalised(
     wording: Wording,
     known: Names,
     things: frozenset[str],
     *,
     names_at: frozenset[int] = frozenset(),
 ) -> str:
-    """The plain words with learned names, object words and numbers as placeholders; the words
-    at `names_at` (a name a template found, maybe new) as one name placeholder."""
+    """The plain words with learned names, object words and numbers as stand-in words; the words
+    at `names_at` (a name a template found, maybe new) as one name stand-in."""
     words = [w.text for w in wording.words]
     out, i = [], 0
     while i < len(words):
@@ -154,7 +154,7 @@ def _is_number(word: str) -> bool:
 
 
 def _training_texts(example: Example) -> list[str]:
-    """An example as the model sees it: as written, and with its names as placeholders."""
+    """An example as the model sees it: as written, and with its names as stand-in words."""
     plain = words_of(example.text, language=frozenset(), fix=False)
     raw = " ".join(
         NUMBER if _is_number(w.text) else THING if w.text in COMMON_THINGS else w.text

@@ -4,7 +4,7 @@ Three steps, each over the one description of the language (language.toml):
 1. the words (wording.py): lower case, contractions spelt out, typos in the language's own
    words fixed, every word still pointing at what was typed;
 2. the intent (intent_model.py): nearest examples, with learned scene names, object words and
-   numbers replaced by placeholders, so "delete the breakfast table" (a scene) and "delete the
+   numbers replaced by stand-in words, so "delete the breakfast table" (a scene) and "delete the
    red mug" (an object) look like what they are;
 3. the slots (slot_reading.py): the best template of each likely intent; a matching template
    also counts for its intent.
@@ -24,10 +24,10 @@ from scenechat.dialogue.reading_model import (
     COMMON_THINGS,
     THING,
     Names,
+    delexicalised,
     language,
     model,
     name_index,
-    placeholders,
 )
 from scenechat.dialogue.request import Intent, Request
 from scenechat.dialogue.slot_reading import SlotReading, read_slots
@@ -95,7 +95,7 @@ def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) ->
     wording = words_of(text, language=language(), keep=thing_words | known.words)
     if not wording.words:
         return Reading(Request("unknown"))
-    scores = model().scores(placeholders(wording, known, thing_words))
+    scores = model().scores(delexicalised(wording, known, thing_words))
     likely = [intent for intent, _ in scores.ranked[:4]]
     slot_readings = read_slots(wording, likely, language=language())
     scores = _with_names_placed(scores, slot_readings, wording, known, thing_words)
@@ -126,12 +126,12 @@ def _with_names_placed(
     known: Names,
     things: frozenset[str],
 ) -> Scores:
-    """Each naming intent scored again with the name its template found as a placeholder: a
+    """Each naming intent scored again with the name its template found as a stand-in word: a
     new name ("this is a long shelf") is compared as the examples' names are, not by spelling."""
     rescored = dict(scores.ranked)
     for intent, reading in slot_readings.items():
         if intent in NAMING and reading.slot_words:
-            text = placeholders(wording, known, things, names_at=reading.slot_words)
+            text = delexicalised(wording, known, things, names_at=reading.slot_words)
             placed = model().scores(text).of(reading.form.intent)
             rescored[reading.form.intent] = max(rescored[reading.form.intent], placed)
     return Scores(tuple(sorted(rescored.items(), key=lambda item: -item[1])))
