@@ -161,7 +161,7 @@ WORDS = st.sampled_from(
 )
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.lists(WORDS, min_size=1, max_size=9).map(" ".join), min_size=1, max_size=5))
 def test_memory_never_changes_on_an_unclear_reading_without_a_question(lines: list[str]) -> None:
     robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
@@ -174,7 +174,7 @@ def test_memory_never_changes_on_an_unclear_reading_without_a_question(lines: li
         if robot.memory.version != before and not asked:
             assert turn.understood is not None
             assert turn.understood["confidence"] >= CONFIRM_BELOW, (line, turn.understood)
-        asked = turn.intent == "clarify"
+        asked = robot.context.question is not None  # it asked something (a name, yes or no)
 
 
 HELD_OUT_FLOOR = {"intent_accuracy": 0.965, "slot_exact_match": 0.955}
