@@ -29,16 +29,12 @@ WORD_SLOTS = frozenset({"relation", "direction", "scene_number", "distance_cm", 
 
 @dataclass(frozen=True, slots=True)
 class Example:
-    """One example utterance: its text, and its slots as (slot, value) in order."""
+    """One example utterance: its text, its slots as (slot, value) in order, and the text as
+    marked in language.toml (what slot_reading makes its template from)."""
 
     text: str
     slots: tuple[tuple[str, str], ...]
-
-    def template(self) -> str:
-        """The text with each slot value replaced by `{slot}`."""
-        return _MARK.sub(lambda m: "{" + m["slot"] + "}", self.marked)
-
-    marked: str = ""
+    marked: str
 
 
 @dataclass(frozen=True, slots=True)

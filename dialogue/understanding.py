@@ -288,7 +288,7 @@ def bare_name(typed: str) -> str:
     """The name in a bare answer to "what is it?": "it's a kitchen, I think" -> "kitchen"."""
     words = clean_name(typed).rstrip(".!?").split(" ")
     lead = ("it's", "its", "it", "is", "this", "that's", "that", "i", "think", "maybe", "a",
-            "an", "the", "my", "our", "call", "called", "it's")  # fmt: skip
+            "an", "the", "my", "our", "call", "called")  # fmt: skip
     while len(words) > 1 and words[0].casefold().strip(",") in lead:
         words = words[1:]
     return " ".join(words).strip(",")

@@ -76,3 +76,11 @@ def read_until(process: subprocess.Popen[str], text: str, *, timeout_s: float = 
     if seen[end:]:
         _UNREAD[process.pid] = seen[end:]
     return seen[:end]
+
+
+def recorded(script: Path, folder: Path) -> Path:
+    """The recording of `script` played on a memory that keeps nothing, in `folder`."""
+    path = folder / f"{script.stem}.rrd"
+    result = scenechat("run", str(script), "--memory", ":memory:", "--record", str(path))
+    assert result.returncode == 0, result.stderr
+    return path

@@ -24,6 +24,7 @@ from tests.helpers import (
     EXAMPLES,
     SCENECHAT,
     read_until,
+    recorded,
     say,
     scenechat,
     start_scenechat,
@@ -32,12 +33,7 @@ from tests.helpers import (
 
 @pytest.fixture(scope="module")
 def paper_recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    path = tmp_path_factory.mktemp("rec") / "paper.rrd"
-    result = scenechat(
-        "run", str(EXAMPLES / "paper.txt"), "--memory", ":memory:", "--record", str(path)
-    )
-    assert result.returncode == 0, result.stderr
-    return path
+    return recorded(EXAMPLES / "paper.txt", tmp_path_factory.mktemp("rec"))
 
 
 def test_the_recording_has_the_interfaces_layout(paper_recording: Path) -> None:

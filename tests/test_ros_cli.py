@@ -69,20 +69,20 @@ def test_a_person_teaches_and_recognises_scenes_on_live_detections(tmp_path: Pat
     assert int(dropped[0].rsplit(":", 1)[1]) >= 10
 
 
+def live_chat(endpoint: str) -> Chat:
+    """The chat on live detections from `endpoint`, keeping nothing and recording nothing."""
+    return Chat(
+        "--percepts", "ros2:/detections", "--zenoh-connect", endpoint,
+        "--memory", ":memory:", "--no-record",
+    )  # fmt: skip
+
+
 def test_the_router_going_away_and_back_the_chat_goes_on_and_says_how_old() -> None:
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
     session = open_router(port)
     robot = Robot(session)
-    chat = Chat(
-        "--percepts",
-        "ros2:/detections",
-        "--zenoh-connect",
-        endpoint,
-        "--memory",
-        ":memory:",
-        "--no-record",
-    )
+    chat = live_chat(endpoint)
     try:
         robot.put("detections", table(BOOK_AND_CUP_RIGHT))  # the bridge's key form
         assert chat.turn("this is tidy")["intent"] == "teach"
@@ -133,15 +133,7 @@ def test_before_the_first_frame_an_utterance_that_needs_percepts_waits_then_errs
 
 def test_the_chat_connects_to_loopback_only_and_never_listens_or_scouts() -> None:
     with router() as (robot, endpoint):
-        chat = Chat(
-            "--percepts",
-            "ros2:/detections",
-            "--zenoh-connect",
-            endpoint,
-            "--memory",
-            ":memory:",
-            "--no-record",
-        )
+        chat = live_chat(endpoint)
         try:
             robot.put(rmw_key(), table(BOOK_AND_CUP_RIGHT))
             assert chat.turn("what do you see")["intent"] == "describe"

@@ -20,17 +20,12 @@ from rerun.chunk import RrdReader
 from scenechat.viz import paths
 from scenechat.viz.hierarchy_layout import degree_spots, label_box, node_positions
 from scenechat.viz.reading import entity_paths, entity_rows
-from tests.helpers import EXAMPLES, scenechat
+from tests.helpers import EXAMPLES, recorded, scenechat
 
 
 @pytest.fixture(scope="module")
 def tour(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    path = tmp_path_factory.mktemp("tour") / "tour.rrd"
-    result = scenechat(
-        "run", str(EXAMPLES / "tour.txt"), "--memory", ":memory:", "--record", str(path)
-    )
-    assert result.returncode == 0, result.stderr
-    return path
+    return recorded(EXAMPLES / "tour.txt", tmp_path_factory.mktemp("tour"))
 
 
 def blueprints(recording: Path) -> list[dict[str, dict[str, Any]]]:
