@@ -1,15 +1,18 @@
 """Understanding, measured on held-out utterances nobody tuned the language to.
 
-The corpus (tests/data/understanding/) was written by someone who never saw language.toml:
-`dev.jsonl` may be read while working on the language, `test.jsonl` is scored only. Each line
-has the text, the expected intent and the expected slots (tests/data/understanding/README.md).
+The corpora (tests/data/understanding/) were written by people who never saw language.toml:
+`dev.jsonl` and `dev2.jsonl` may be read while working on the language; `test.jsonl` and
+`test2.jsonl` (a second held-out set, written later by someone else again, with its own
+learned names) are scored only. Each line has the text, the expected intent and the expected
+slots (tests/data/understanding/README.md).
 
-Scored: intent accuracy (an out-of-domain line counts as right when it is refused: read as
-`out_of_domain` or `unknown`), slot exact-match (over lines whose intent is right; slot values
-compared case-insensitively, numbers as numbers), out-of-domain lines acted on (read as an
-intent of the domain with a confidence at which the robot would act without asking), the
-confusion pairs, and the time per utterance against 1,000 learned scene names.
-"""
+Scored as the robot behaves (`understanding.refused`: what the manager answers "I did not
+understand" to): intent accuracy (an out-of-domain line is right when it is refused, a line
+of the domain when it is read as its intent and not refused), slot exact-match (over lines
+whose intent is right; slot values compared case-insensitively, numbers as numbers),
+out-of-domain lines acted on (read as an intent of the domain with a confidence at which the
+robot would act without asking), the confusion pairs, and the time per utterance against
+1,000 learned scene names."""
 
 from __future__ import annotations
 
@@ -21,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from bench.timing import percentile, print_table
-from scenechat.dialogue.understanding import ASK_BELOW, read
+from scenechat.dialogue.understanding import ASK_BELOW, read, refused
 from scenechat.grounding import DEFAULT_SYNONYMS
 
 CORPUS = Path(__file__).resolve().parent.parent / "tests" / "data" / "understanding"
@@ -81,9 +84,9 @@ def corpus(name: str) -> list[dict[str, Any]]:
     return [json.loads(line) for line in lines if line.strip()]
 
 
-def known_names(count: int = 0) -> list[str]:
-    """The corpus's learned scenes, padded with made-up ones to `count` names."""
-    names: list[str] = json.loads((CORPUS / "known_scenes.json").read_text(encoding="utf-8"))
+def known_names(count: int = 0, *, pool: str = "known_scenes") -> list[str]:
+    """A corpus's learned scenes (its `pool` file), padded with made-up ones to `count`."""
+    names: list[str] = json.loads((CORPUS / f"{pool}.json").read_text(encoding="utf-8"))
     return names + [f"scene {k} of {word}" for k, word in _padding(count - len(names))]
 
 
@@ -97,20 +100,24 @@ def evaluate(lines: list[dict[str, Any]], *, names: list[str]) -> Evaluation:
     read("warm up", names=names, things=TABLE_THINGS)
     for line in lines:
         started = time.perf_counter()
-        request = read(line["text"], names=names, things=TABLE_THINGS).request
+        reading = read(line["text"], names=names, things=TABLE_THINGS)
         result.times_ms.append((time.perf_counter() - started) * 1000.0)
+        request = reading.request
         result.lines += 1
         expected = line["intent"]
         if expected == "out_of_domain":
             result.out_of_domain += 1
             acted = request.intent not in REFUSED and request.confidence >= ASK_BELOW
             result.acted_on += acted
-        result.asked += request.intent not in REFUSED and request.confidence < ASK_BELOW
-        right = request.intent == expected or (
-            expected == "out_of_domain" and request.intent in REFUSED
-        )
+        turned_away = refused(reading)
+        result.asked += not turned_away and request.confidence < ASK_BELOW
+        if expected == "out_of_domain":
+            right = turned_away
+        else:
+            right = not turned_away and request.intent == expected
         if not right:
-            result.confusions[(expected, request.intent)] += 1
+            read_as = "unknown" if turned_away else request.intent
+            result.confusions[(expected, read_as)] += 1
             continue
         result.intents_right += 1
         if expected == "out_of_domain" or _same_slots(line["slots"], request.slots()):
@@ -120,6 +127,15 @@ def evaluate(lines: list[dict[str, Any]], *, names: list[str]) -> Evaluation:
                 {"text": line["text"], "expected": line["slots"], "read": request.slots()}
             )
     return result
+
+
+def _names_for(corpus_name: str) -> list[str]:
+    """The 1,000 learned names a corpus is scored against: its own pool, then padding."""
+    if corpus_name == "dev2":
+        return DEV2_SCENES + known_names(1000)[18:]
+    if corpus_name == "test2":
+        return known_names(1000, pool="known_scenes2")
+    return known_names(1000)
 
 
 def _same_slots(expected: dict[str, Any], read_slots: dict[str, Any]) -> bool:
@@ -139,9 +155,8 @@ def _value(value: Any) -> Any:
 def run(*, show_misses: bool = False) -> dict[str, Any]:
     """The held-out figures (and the dev set's, whose misses may be looked at)."""
     report: dict[str, Any] = {}
-    for name in ("dev", "dev2", "test"):
-        names = known_names(1000) if name != "dev2" else DEV2_SCENES + known_names(1000)[18:]
-        evaluation = evaluate(corpus(name), names=names)
+    for name in ("dev", "dev2", "test", "test2"):
+        evaluation = evaluate(corpus(name), names=_names_for(name))
         report[name] = evaluation.summary()
         if show_misses and name in ("dev", "dev2"):
             for miss in evaluation.slot_misses:
@@ -149,7 +164,7 @@ def run(*, show_misses: bool = False) -> dict[str, Any]:
             for (e, r), n in evaluation.confusions.most_common():
                 print(f"  intent: expected {e}, read {r}: {n}")
     print_table(
-        "Understanding, 1,000 learned scene names (test: held out, scored only)",
+        "Understanding, 1,000 learned scene names (test, test2: held out, scored only)",
         ["corpus", "lines", "intent", "slots", "OOD acted on", "asked", "p50 ms", "p95 ms"],
         [
             [name, r["lines"], r["intent_accuracy"], r["slot_exact_match"],
@@ -157,9 +172,10 @@ def run(*, show_misses: bool = False) -> dict[str, Any]:
             for name, r in report.items()
         ],
     )  # fmt: skip
-    top = report["test"]["confusions"][:8]
-    pairs = ", ".join(f"{c['expected']}->{c['read']}: {c['count']}" for c in top)
-    print("  test confusions (expected -> read: count):", pairs or "none")
+    for name in ("test", "test2"):
+        top = report[name]["confusions"][:8]
+        pairs = ", ".join(f"{c['expected']}->{c['read']}: {c['count']}" for c in top)
+        print(f"  {name} confusions (expected -> read: count):", pairs or "none")
     return report
 
 

@@ -158,6 +158,16 @@ def _things_named(reading: SlotReading, things: frozenset[str]) -> bool:
     return all(set(s.casefold().split()) & things for s in said)
 
 
+def refused(reading: Reading) -> bool:
+    """Whether the robot answers that it did not understand (or cannot do that) instead of
+    acting or asking: no intent of the domain, or a complete one below `ASK_BELOW` with no
+    other reading to offer. What the manager does, and what the benchmark scores."""
+    request = reading.request
+    if request.intent in ("unknown", "out_of_domain"):
+        return True
+    return complete(request) and reading.runner_up is None and request.confidence < ASK_BELOW
+
+
 def complete(request: Request) -> bool:
     """Whether the request has the slots its intent needs (a name to teach, ...)."""
     needs = NEEDS.get(request.intent)

@@ -177,7 +177,7 @@ def test_memory_never_changes_on_an_unclear_reading_without_a_question(lines: li
         asked = robot.context.question is not None  # it asked something (a name, yes or no)
 
 
-HELD_OUT_FLOOR = {"intent_accuracy": 0.965, "slot_exact_match": 0.955}
+HELD_OUT_FLOOR = {"intent_accuracy": 0.955, "slot_exact_match": 0.955}
 HELD_OUT_CEILING = {"out_of_domain_acted_on": 0.02}
 """The figures measured on the held-out corpus (bench/results), less a rounding margin: the
 language may get better, never worse, without this test being moved on purpose."""
