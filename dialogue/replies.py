@@ -79,6 +79,10 @@ def dropped_text(before: Mapping[str, Shoulder], after: Mapping[str, Shoulder]) 
 
 
 GOODBYE = "Goodbye. I keep what I learned."
+WHAT_TO_DO_WITH_THE_TABLE = (
+    "What should I do on the table? Say, for example, 'show scene 2', 'put a cup left "
+    "of B', 'move C to the right' or 'remove C'."
+)
 NOT_UNDERSTOOD = "I did not understand that. Say 'help' to hear what I understand."
 OUT_OF_DOMAIN = (
     "That is not something I can do: I learn scenes on the table and recognise them. Say "

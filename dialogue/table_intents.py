@@ -8,6 +8,7 @@ scenes. "Which one do you mean?" is asked here and answered in answers.py.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 
 from scenechat.dialogue import replies, table_talk
 from scenechat.dialogue.choice import Choice
@@ -105,22 +106,17 @@ def _which(ctx: Context, utterance: str, phrase: str, found: Resolution) -> Turn
 
 # -- the demo table as a simulator -------------------------------------------------------
 def edit(ctx: Context, utterance: str, request: Request) -> Turn:
-    action: EditAction = request.action or "show"
-    if action != "show" and not ctx.world.frame.editable:
+    if request.action is None:  # "C2" alone: the table is not changed on a guess
+        return ctx.turn(utterance, "unknown", replies.WHAT_TO_DO_WITH_THE_TABLE)
+    if request.action != "show" and not ctx.world.frame.editable:
         return ctx.turn(
             utterance,
             "edit",
             f"I can only change the demo table; these percepts come from {ctx.world.frame.source}.",
         )
-    if action == "show":
-        return _show(ctx, utterance, request)
-    if action == "put":
-        return _put(ctx, utterance, request)
-    if action == "remove":
-        return _remove(ctx, utterance, request)
-    if request.landmark:
-        return _move_to(ctx, utterance, request)
-    return _move(ctx, utterance, request)
+    if request.action == "move":
+        return (_move_to if request.landmark else _move)(ctx, utterance, request)
+    return _EDITS[request.action](ctx, utterance, request)
 
 
 def _show(ctx: Context, utterance: str, request: Request) -> Turn:
@@ -206,3 +202,10 @@ def _edited(ctx: Context, utterance: str, done: str) -> Turn:
     features = replies.features_text(list(ctx.individual.items())) or "no features"
     reply = f"{done} The table now gives {features}."
     return ctx.turn(utterance, "edit", reply, scene=ctx.individual)
+
+
+_EDITS: dict[EditAction, Callable[[Context, str, Request], Turn]] = {
+    "show": _show,
+    "put": _put,
+    "remove": _remove,
+}

@@ -13,7 +13,8 @@ from hypothesis import strategies as st
 from bench.understanding import corpus, evaluate, known_names
 from scenechat.dialogue import DialogueManager
 from scenechat.dialogue.language import completions, forms, help_text, readme_table
-from scenechat.dialogue.request import INTENTS
+from scenechat.dialogue.manager import HANDLERS
+from scenechat.dialogue.request import INTENTS, Request
 from scenechat.dialogue.understanding import CONFIRM_BELOW, read
 from scenechat.grounding import demo_frame
 from scenechat.memory import IN_MEMORY, SceneMemory
@@ -95,6 +96,17 @@ def test_out_of_domain_gets_what_it_can_do_and_changes_nothing() -> None:
     assert "not something I can do" in turn.reply
     assert "this is a" in turn.reply  # says what it can do
     assert robot.memory.names() == ()
+
+
+def test_an_edit_without_an_action_changes_nothing_on_the_table() -> None:
+    """Reading "the book" as an edit with no action used to show scene S1 (the default)."""
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
+    before = robot.world.frame
+    turn = HANDLERS["edit"](robot.context, "the book", Request("edit", object="book"))
+    assert robot.world.frame == before
+    assert "What should I do on the table?" in turn.reply
+    turn = robot.handle("the book")
+    assert robot.world.frame == before
 
 
 def test_not_understood_names_the_closest_thing_it_can_do() -> None:
