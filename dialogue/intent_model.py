@@ -98,14 +98,30 @@ class IntentModel:
         self._examples = total
         self._unit = {f: _weight(f, 1) * idf for f, idf in self._idf.items() if f in self._postings}
         """A feature's weight when it occurs once, as it nearly always does in an utterance."""
+        self._words = frozenset(f[2:] for f in frequency if f.startswith("w:"))
+        self.columns: dict[str, int] = {f: j for j, f in enumerate(self._postings)}
+        """Each feature's column, for the linear model trained on the same vectors."""
 
     @property
     def intents(self) -> tuple[Intent, ...]:
         return self._intents
 
+    def knows_a_word(self, plain: str) -> bool:
+        """Whether any word of `plain` is a word of some example ("qwzx vbnm" has none: what
+        its letters share with examples is no evidence)."""
+        return any(word in self._words for word in plain.split(" "))
+
     def scores(self, plain: str) -> Scores:
         """Every intent's mean cosine with its nearest examples to `plain`."""
-        similarity = self._similarities(features(plain))
+        return self.read(plain)[0]
+
+    def read(self, plain: str) -> tuple[Scores, IntArray, npt.NDArray[np.float32]]:
+        """The scores of `plain`, and its unit TF-IDF vector as (columns, values) for the
+        linear model trained on the same vectors (features are counted once for both)."""
+        vector = self._vector(features(plain))
+        weights = np.fromiter(vector.values(), dtype=np.float64, count=len(vector))
+        norm = math.sqrt(float(weights @ weights)) or 1.0
+        similarity = self._similarities(vector, weights / norm)
         best = np.maximum.reduceat(similarity, self._starts)
         rest = np.where(similarity >= best[self._label], -1.0, similarity)
         second = np.maximum(np.maximum.reduceat(rest, self._starts), 0.0)
@@ -113,23 +129,37 @@ class IntentModel:
         second = np.where(ties > 1, best, second)  # two examples equally near: both count
         mean = (best + second) / NEIGHBOURS
         order = np.argsort(-mean, kind="stable")
-        return Scores(tuple((self._intents[k], float(mean[k])) for k in order))
+        scores = Scores(tuple((self._intents[k], float(mean[k])) for k in order))
+        columns = np.fromiter((self.columns[f] for f in vector), dtype=np.int64, count=len(vector))
+        return scores, columns, (weights / norm).astype(np.float32)
 
-    def _similarities(self, counts: Counter[str]) -> FloatArray:
+    def training_rows(self) -> tuple[IntArray, IntArray, npt.NDArray[np.float32], IntArray]:
+        """Every example's unit vector in compressed sparse rows (starts, columns, values),
+        and its intent's index."""
+        rows = np.concatenate([r for r, _ in self._postings.values()])
+        values = np.concatenate([v for _, v in self._postings.values()]).astype(np.float32)
+        columns = np.repeat(
+            np.arange(len(self._postings)), [len(r) for r, _ in self._postings.values()]
+        )
+        order = np.lexsort((columns, rows))
+        starts = np.searchsorted(rows[order], np.arange(self._examples + 1))
+        return starts, columns[order], values[order], self._label
+
+    def _vector(self, counts: Counter[str]) -> dict[str, float]:
         unit = self._unit
-        vector = {
+        return {
             f: unit[f] if n == 1 else _weight(f, n) * self._idf[f]
             for f, n in counts.items()
             if f in unit
         }
+
+    def _similarities(self, vector: dict[str, float], unit: FloatArray) -> FloatArray:
         if not vector:
             return np.zeros(self._examples)
-        weights = np.fromiter(vector.values(), dtype=np.float64, count=len(vector))
-        norm = math.sqrt(float(weights @ weights))
         postings = [self._postings[f] for f in vector]
         rows = np.concatenate([r for r, _ in postings])
         lengths = [len(r) for r, _ in postings]
-        query = np.repeat(weights / norm, lengths)
+        query = np.repeat(unit, lengths)
         values = np.concatenate([v for _, v in postings]) * query
         return np.bincount(rows, weights=values, minlength=self._examples).astype(np.float64)
 

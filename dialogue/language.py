@@ -52,11 +52,22 @@ class Form:
 
 
 @cache
+def _description() -> Mapping[str, Any]:
+    text = resources.files("scenechat.dialogue").joinpath("language.toml").read_text("utf-8")
+    return tomllib.loads(text)
+
+
+@cache
 def forms() -> tuple[Form, ...]:
     """Every form of the language, in the order help lists them."""
-    text = resources.files("scenechat.dialogue").joinpath("language.toml").read_text("utf-8")
-    data = tomllib.loads(text)
-    return tuple(_form(entry) for entry in data["form"])
+    return tuple(_form(entry) for entry in _description()["form"])
+
+
+@cache
+def things() -> frozenset[str]:
+    """Words for what stands on a table ("kettle", "stapler"): read as an object wherever
+    they are said, and what makes "where is the kettle" a question about the table."""
+    return frozenset(str(word).casefold() for word in _description().get("things", ()))
 
 
 def _form(entry: Mapping[str, Any]) -> Form:

@@ -13,55 +13,16 @@ from collections import Counter
 from dataclasses import dataclass
 from functools import cache, lru_cache
 
-from scenechat.dialogue.intent_model import IntentModel
-from scenechat.dialogue.language import FREE_SLOTS, Example, forms
+from scenechat.dialogue import linear_model, weights_cache
+from scenechat.dialogue.intent_model import IntentModel, Scores
+from scenechat.dialogue.language import FREE_SLOTS, Example, forms, things
+from scenechat.dialogue.request import Intent
 from scenechat.dialogue.slot_reading import ARTICLES
 from scenechat.dialogue.slot_values import DIRECTIONS, NUMBERS
 from scenechat.dialogue.wording import Wording, words_of
 from scenechat.grounding.referring import RELATION_PHRASES
 
 SCENE, THING, NUMBER = "xscene", "xthing", "xnumber"
-COMMON_THINGS = frozenset(
-    [
-        "book",
-        "books",
-        "cup",
-        "cups",
-        "mug",
-        "mugs",
-        "glass",
-        "glasses",
-        "plate",
-        "plates",
-        "bowl",
-        "bowls",
-        "laptop",
-        "laptops",
-        "pen",
-        "pens",
-        "bottle",
-        "bottles",
-        "phone",
-        "phones",
-        "box",
-        "boxes",
-        "lamp",
-        "lamps",
-        "vase",
-        "vases",
-        "notebook",
-        "notebooks",
-        "novel",
-        "spoon",
-        "fork",
-        "knife",
-        "apple",
-        "banana",
-        "keyboard",
-        "mouse",
-    ]
-)
-"""Object words the examples use, so "the red mug" trains like what people say of objects."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -157,7 +118,7 @@ def _training_texts(example: Example) -> list[str]:
     """An example as the model sees it: as written, and with its names as stand-in words."""
     plain = words_of(example.text, language=frozenset(), fix=False)
     raw = " ".join(
-        NUMBER if _is_number(w.text) else THING if w.text in COMMON_THINGS else w.text
+        NUMBER if _is_number(w.text) else THING if w.text in things() else w.text
         for w in plain.words
     )
     marked = example.marked
@@ -168,7 +129,7 @@ def _training_texts(example: Example) -> list[str]:
             marked = marked.replace(f"[{value}]({slot})", THING, 1)
     delexical = words_of(_unmarked(marked), language=frozenset(), fix=False)
     placed = " ".join(
-        NUMBER if _is_number(w.text) else THING if w.text in COMMON_THINGS else w.text
+        NUMBER if _is_number(w.text) else THING if w.text in things() else w.text
         for w in delexical.words
     )
     return [raw] if placed == raw else [raw, placed]
@@ -190,14 +151,66 @@ def model() -> IntentModel:
 
 
 @cache
-def _built_model() -> IntentModel:
-    pairs = [
+def _training_pairs() -> tuple[tuple[str, Intent], ...]:
+    return tuple(
         (text, form.intent)
         for form in forms()
         for ex in form.examples
         for text in _training_texts(ex)
-    ]
+    )
+
+
+@cache
+def _built_model() -> IntentModel:
+    pairs = _training_pairs()
     return IntentModel([t for t, _ in pairs], [i for _, i in pairs])
+
+
+LINEAR_WEIGHT = 0.3
+"""How much the linear model's decision value adds to the neighbours' cosine."""
+
+
+def intent_scores(plain: str) -> Scores:
+    """Every intent's score for a delexicalised utterance: how near its examples are, plus
+    how far the linear model puts it on the intent's side of the margin."""
+    near, columns, values = model().read(plain)
+    if len(columns) == 0:
+        return near  # no word or spelling the language has: nothing for either to go on
+    separating = linear()
+    decision = separating.decision(columns, values).tolist()
+    decided = dict(zip(separating.intents, decision, strict=True))
+    mixed = [(intent, score + LINEAR_WEIGHT * decided[intent]) for intent, score in near.ranked]
+    return Scores(tuple(sorted(mixed, key=lambda item: -item[1])))
+
+
+def linear() -> linear_model.LinearIntentModel:
+    """The linear intent model, trained once on the neighbours' vectors."""
+    with _BUILDING:
+        return _trained_linear()
+
+
+@cache
+def _trained_linear() -> linear_model.LinearIntentModel:
+    """Loaded from the cache when trained before on exactly these examples and features."""
+    near = _built_model()
+    key = weights_cache.key_of(
+        [linear_model.SETTINGS, *near.intents, *near.columns]
+        + [f"{intent}:{text}" for text, intent in _training_pairs()]
+    )
+    saved = weights_cache.load(key)
+    if saved is not None and linear_model.fits(
+        saved, features=len(near.columns), intents=near.intents
+    ):
+        return linear_model.LinearIntentModel(near.intents, saved["weights"], saved["bias"])
+    starts, columns, values, labels = near.training_rows()
+    made = linear_model.trained(
+        linear_model.SparseRows(starts, columns, values),
+        [int(k) for k in labels],
+        intents=near.intents,
+        features=len(near.columns),
+    )
+    weights_cache.save(key, weights=made.weights, bias=made.bias)
+    return made
 
 
 @cache
@@ -226,7 +239,9 @@ def warm_up() -> threading.Thread:
     from scenechat.dialogue.slot_reading import templates  # noqa: PLC0415 - same layer, later
 
     worker = threading.Thread(
-        target=lambda: (model(), language(), templates()), name="scenechat-language", daemon=True
+        target=lambda: (model(), linear(), language(), templates()),
+        name="scenechat-language",
+        daemon=True,
     )
     worker.start()
     return worker

@@ -34,10 +34,14 @@ SWALLOWED_COST = 0.75
 """What a word of the language inside a name or object phrase costs a template's fit."""
 LEADING_WORDS = frozenset(
     {"scene", "setup", "arrangement", "layout", "called", "named", "one", "thing"}
+    | {"is", "are", "was", "were", "do", "does", "did", "has", "have", "had"}
 )
 """Words before a name that are not part of it ("the scene called library", "this setup the
-office desk"), unless they are all there is."""
+office desk", "where did the blue mug end up"), unless they are all there is."""
 PRONOUNS = frozenset({"it", "this", "that", "them", "these", "those", "one", "here", "there"})
+PERSONS = frozenset({"me", "us", "you", "him", "them", "i", "we"})
+"""Never the first word of a scene name: "teach me some spanish" names no scene."""
+NAME_SLOTS = frozenset({"name", "other", "new_name"})
 FUNCTION_WORDS = (
     ARTICLES
     | DEMONSTRATIVES
@@ -154,6 +158,8 @@ def _template(form: Form, marked: str) -> Template | None:
             seen.add(name)
             body = SLOT_PATTERNS.get(name, r".+?")
             guard = _NO_ARTICLE if strict and name in FREE_SLOTS else ""
+            if not strict and name in FREE_SLOTS and pieces[-1] != _ANY_ARTICLE:
+                guard = _ANY_ARTICLE  # "call the study corner ...": never part of the name
             pieces.append(rf"{guard}(?P<{name}>{body}) ")
             continue
         for word in words_of(chunk, language=frozenset(), fix=False).words:
@@ -309,7 +315,7 @@ def _slots(
             first = starts.index(match.start(name))
             last = first + value.count(" ")
             cut = _trimmed(wording, kept[first : last + 1])
-            if cut is None:
+            if cut is None or (name in NAME_SLOTS and cut.split()[0].casefold() in PERSONS):
                 return None
             slots[name] = cut
         else:

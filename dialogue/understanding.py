@@ -17,14 +17,16 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 from scenechat.dialogue.intent_model import Scores
 from scenechat.dialogue.language import forms
+from scenechat.dialogue.language import things as object_words
 from scenechat.dialogue.reading_model import (
-    COMMON_THINGS,
     THING,
     Names,
     delexicalised,
+    intent_scores,
     language,
     model,
     name_index,
@@ -44,7 +46,7 @@ UNKNOWN_BELOW = 0.22
 """A best intent score under this (cosine with its nearest examples) understands nothing."""
 NOTHING_BELOW = 0.15
 """A best reading less sure than this is no reading: "I did not understand; did you mean"."""
-TEMPLATE_BONUS = 0.3
+TEMPLATE_BONUS = 0.2
 TEMPERATURE = 0.07
 MEMORY_CHANGING: frozenset[Intent] = frozenset({"teach", "forget", "rename", "undo"})
 ABOUT_LEARNED: dict[Intent, float] = {
@@ -59,7 +61,7 @@ not known, and "how similar are cats and dogs" is not about scenes at all. A for
 of an unknown name is still one (the robot says which scenes it knows)."""
 KNOWN_NAME_SCORE = 70.0
 ABOUT_OBJECTS: frozenset[Intent] = frozenset({"locate", "edit"})
-UNKNOWN_THING_COST = 0.2
+UNKNOWN_THING_COST = 0.4
 """Likewise a reading about objects whose phrase has no word for anything on a table."""
 EVIDENCE_FLOOR = 0.35
 EVIDENCE_FULL = 0.7
@@ -90,18 +92,22 @@ def understand(text: str, *, names: Sequence[str] = (), things: Iterable[str] = 
 
 def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) -> Reading:
     """How `text` reads against the learned scene `names` and the `things` on the table."""
-    thing_words = frozenset(t.casefold() for t in things) | COMMON_THINGS
+    thing_words = _thing_words(tuple(things))
     known = name_index(tuple(names))
     wording = words_of(text, language=language(), keep=thing_words | known.words)
     if not wording.words:
         return Reading(Request("unknown"))
-    scores = model().scores(delexicalised(wording, known, thing_words))
+    plain = delexicalised(wording, known, thing_words)
+    if not model().knows_a_word(plain):
+        return Reading(Request("unknown"))
+    scores = intent_scores(plain)
     likely = [intent for intent, _ in scores.ranked[:4]]
-    slot_readings = read_slots(wording, likely, language=language())
+    slot_readings = _ending_in_names(read_slots(wording, likely, language=language()), known)
+    slot_readings = _renamed_apart(slot_readings, wording, known)
     scores = _with_names_placed(scores, slot_readings, wording, known, thing_words)
     ranked = _ranked(scores, slot_readings, names=known, things=thing_words)
     best = _request(ranked[0], slot_readings, wording)
-    if not slot_readings and (short := _short_of(wording, likely)) is not None:
+    if not slot_readings and (short := _short_of(wording, likely[:1])) is not None:
         return Reading(Request(short, confidence=ASK_BELOW, corrected=best.corrected))
     if scores.best[1] < UNKNOWN_BELOW or best.confidence < NOTHING_BELOW:
         return Reading(replace(best, intent="unknown", confidence=0.0, closest=_closest(scores)))
@@ -114,6 +120,12 @@ def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) ->
     if second is not None and not complete(best):
         best, second = second, None  # "this is a cup beside the books": the one that can be done
     return Reading(best, second)
+
+
+@lru_cache(maxsize=8)
+def _thing_words(on_table: tuple[str, ...]) -> frozenset[str]:
+    """The words for objects: those on the table and language.toml's `things`."""
+    return frozenset(t.casefold() for t in on_table) | object_words()
 
 
 NAMING: frozenset[Intent] = frozenset({"teach"})
@@ -132,9 +144,58 @@ def _with_names_placed(
     for intent, reading in slot_readings.items():
         if intent in NAMING and reading.slot_words:
             text = delexicalised(wording, known, things, names_at=reading.slot_words)
-            placed = model().scores(text).of(reading.form.intent)
+            placed = intent_scores(text).of(reading.form.intent)
             rescored[reading.form.intent] = max(rescored[reading.form.intent], placed)
     return Scores(tuple(sorted(rescored.items(), key=lambda item: -item[1])))
+
+
+def _ending_in_names(slot_readings: dict[str, SlotReading], known: Names) -> dict[str, SlotReading]:
+    """Readings about learned scenes whose name phrase is not a learned name but ends in one,
+    with that name: in "is this anything like a breakfast table" the template of "is this a
+    [breakfast table](name)" took "anything like a breakfast table" for the name."""
+    mended = dict(slot_readings)
+    for intent, reading in slot_readings.items():
+        if intent not in ABOUT_LEARNED:
+            continue
+        slots = dict(reading.slots)
+        for slot in ("name", "other"):
+            said = str(slots.get(slot, "")).casefold()
+            if said and said not in known.folded and (name := _known_ending(said, known)):
+                slots[slot] = " ".join(str(slots[slot]).split()[-len(name.split()) :])
+        if slots != reading.slots:
+            mended[intent] = replace(reading, slots=slots)
+    return mended
+
+
+def _renamed_apart(
+    slot_readings: dict[str, SlotReading], wording: Wording, known: Names
+) -> dict[str, SlotReading]:
+    """A rename whose two names were said side by side ("call the tea corner tea nook"), cut
+    after the longest learned name they begin with rather than after the first word."""
+    reading = slot_readings.get("rename")
+    if reading is None or "name" not in reading.slots or "new_name" not in reading.slots:
+        return slot_readings
+    name, new_name = str(reading.slots["name"]), str(reading.slots["new_name"])
+    side_by_side = f"{name} {new_name}".casefold()
+    if name.casefold() in known.folded or side_by_side not in wording.typed.casefold():
+        return slot_readings
+    words = side_by_side.split(" ")
+    typed = f"{name} {new_name}".split(" ")
+    for k in range(len(words) - 1, 0, -1):
+        if " ".join(words[:k]) in known.folded:
+            new = clean_name(" ".join(typed[k:]).lstrip("-=>: "))
+            slots = {**reading.slots, "name": " ".join(typed[:k]), "new_name": new}
+            return {**slot_readings, "rename": replace(reading, slots=slots)}
+    return slot_readings
+
+
+def _known_ending(said: str, known: Names) -> str | None:
+    """The longest learned name that the phrase `said` ends in, after a word boundary."""
+    words = said.split()
+    return next(
+        (" ".join(words[k:]) for k in range(1, len(words)) if " ".join(words[k:]) in known.folded),
+        None,
+    )
 
 
 def _names_known(reading: SlotReading, known: Names) -> bool:

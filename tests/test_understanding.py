@@ -15,7 +15,7 @@ from scenechat.dialogue import DialogueManager
 from scenechat.dialogue.language import completions, forms, help_text, readme_table
 from scenechat.dialogue.manager import HANDLERS
 from scenechat.dialogue.request import INTENTS, Request
-from scenechat.dialogue.understanding import CONFIRM_BELOW, read
+from scenechat.dialogue.understanding import CONFIRM_BELOW, read, refused
 from scenechat.grounding import demo_frame
 from scenechat.memory import IN_MEMORY, SceneMemory
 
@@ -83,6 +83,14 @@ def test_every_intent_has_examples_and_every_example_reads_as_its_own_intent() -
                                                 "direction": "left", "distance_cm": 30.0}),
         ("tell me a joke", "out_of_domain", {}),
         ("open the door", "out_of_domain", {}),
+        # a name phrase that ends in a learned name is about that scene
+        ("does this look at all like the library?", "similarity", {"name": "library"}),
+        # two names side by side: cut after the learned one
+        ("from now on call the study corner homework nook", "rename",
+         {"name": "study corner", "new_name": "homework nook"}),
+        ("teach me some french", "out_of_domain", {}),  # no scene is named "me some french"
+        ("where is the stapler?", "locate", {"object": "stapler"}),  # a thing on a table
+        ("where did the red mug end up", "locate", {"object": "red mug"}),
     ],
 )  # fmt: skip
 def test_slots_come_through_intact(said: str, intent: str, slots: dict[str, object]) -> None:
@@ -96,6 +104,12 @@ def test_out_of_domain_gets_what_it_can_do_and_changes_nothing() -> None:
     assert "not something I can do" in turn.reply
     assert "this is a" in turn.reply  # says what it can do
     assert robot.memory.names() == ()
+
+
+def test_places_and_things_off_the_table_are_not_looked_for() -> None:
+    """Asking where Rome is is not a question about the table; where the kettle is, is."""
+    assert refused(read("where is Rome", names=SCENES, things=THINGS))
+    assert not refused(read("where is the kettle", names=SCENES, things=THINGS))
 
 
 def test_an_edit_without_an_action_changes_nothing_on_the_table() -> None:

@@ -1,0 +1,64 @@
+"""Trained weights kept between runs, so that a new process need not train them again.
+
+Training the linear intent model takes about a second; loading it takes milliseconds. The
+weights are kept in the user's cache directory (`$SCENECHAT_CACHE_DIR`, else
+`$XDG_CACHE_HOME/scenechat`, else `~/.cache/scenechat`), one file per key: a hash of
+everything they were trained from (the examples, the features, the trainer's settings), so a
+changed language or trainer never meets old weights. A file is written to a temporary name and
+renamed, so a crash leaves the old file or none; one that cannot be read or written only means
+training again. Nothing here is needed for a correct answer, only for a quick first one.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+FORMAT = "scenechat-linear-1"
+
+
+def cache_dir() -> Path:
+    """Where cached weights live (the directory need not exist yet)."""
+    explicit = os.environ.get("SCENECHAT_CACHE_DIR")
+    if explicit:
+        return Path(explicit)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "scenechat"
+
+
+def key_of(parts: Iterable[str]) -> str:
+    """A short hash of the strings the weights were trained from, in order."""
+    digest = hashlib.sha256(FORMAT.encode())
+    for part in parts:
+        digest.update(part.encode("utf-8", "surrogatepass"))
+        digest.update(b"\x00")
+    return digest.hexdigest()[:24]
+
+
+def load(key: str) -> dict[str, npt.NDArray[np.float32]] | None:
+    """The arrays saved under `key`, or None when there are none or they cannot be read."""
+    path = cache_dir() / f"intent-weights-{key}.npz"
+    try:
+        with np.load(path, allow_pickle=False) as saved:
+            return {name: np.asarray(saved[name], dtype=np.float32) for name in saved.files}
+    except (OSError, ValueError, KeyError):
+        return None
+
+
+def save(key: str, *, weights: npt.NDArray[np.float32], bias: npt.NDArray[np.float32]) -> None:
+    """Keep the weights under `key`; quietly nothing when the cache cannot be written."""
+    folder = cache_dir()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
+        with os.fdopen(handle, "wb") as out:
+            np.savez(out, weights=weights, bias=bias)
+        os.replace(temporary, folder / f"intent-weights-{key}.npz")
+    except OSError:
+        return

@@ -1,0 +1,176 @@
+"""The linear intent model and the cache of its weights.
+
+The trainer is checked on tiny problems whose answer is known without it: examples of three
+intents that share no word are separable, so every example must fall on its own side of every
+margin, and a new utterance made of one intent's words must go to that intent. The cache is
+checked by what a person would notice: a second start does not train again, and a damaged or
+unwritable cache never changes an answer.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from scenechat.dialogue import linear_model, reading_model, weights_cache
+from scenechat.dialogue.intent_model import IntentModel
+from scenechat.dialogue.request import Intent
+from scenechat.dialogue.understanding import understand
+
+EXAMPLES: list[tuple[str, Intent]] = [
+    ("call this the reading desk", "teach"),
+    ("name this a breakfast table", "teach"),
+    ("label it study corner", "teach"),
+    ("quit", "quit"),
+    ("bye now", "quit"),
+    ("goodbye robot", "quit"),
+    ("how similar are these", "similarity"),
+    ("how alike is it", "similarity"),
+    ("compare them", "similarity"),
+]
+
+
+def _trained(
+    examples: list[tuple[str, Intent]],
+) -> tuple[IntentModel, linear_model.LinearIntentModel]:
+    near = IntentModel([t for t, _ in examples], [i for _, i in examples])
+    starts, columns, values, labels = near.training_rows()
+    made = linear_model.trained(
+        linear_model.SparseRows(starts, columns, values),
+        [int(k) for k in labels],
+        intents=near.intents,
+        features=len(near.columns),
+    )
+    return near, made
+
+
+def test_every_example_is_on_its_own_side_of_every_margin() -> None:
+    near, made = _trained(EXAMPLES)
+    for text, intent in EXAMPLES:
+        decided = dict(zip(made.intents, made.decision(*near.read(text)[1:]), strict=True))
+        assert decided[intent] > 0, (text, decided)
+        assert all(score < 0 for other, score in decided.items() if other != intent), text
+
+
+def test_a_new_utterance_goes_to_the_intent_whose_words_it_uses() -> None:
+    near, made = _trained(EXAMPLES)
+    assert made.scores(*near.read("goodbye now")[1:]).best[0] == "quit"
+    assert made.scores(*near.read("how similar is the desk")[1:]).best[0] == "similarity"
+    assert made.scores(*near.read("label this the tea corner")[1:]).best[0] == "teach"
+
+
+def test_the_model_is_trained_on_the_vectors_it_reads() -> None:
+    """Each training row is exactly the vector `read` gives its example (examples are kept
+    side by side by intent, in the order of first appearance)."""
+    near, _ = _trained(EXAMPLES)
+    starts, columns, values, labels = near.training_rows()
+    order = sorted(range(len(EXAMPLES)), key=lambda k: near.intents.index(EXAMPLES[k][1]))
+    for row, k in enumerate(order):
+        text, intent = EXAMPLES[k]
+        assert near.intents[labels[row]] == intent
+        span = slice(starts[row], starts[row + 1])
+        _, read_columns, read_values = near.read(text)
+        trained_as = dict(zip(columns[span].tolist(), values[span].tolist(), strict=True))
+        read_as = dict(zip(read_columns.tolist(), read_values.tolist(), strict=True))
+        assert trained_as.keys() == read_as.keys()
+        assert all(trained_as[c] == pytest.approx(read_as[c], abs=1e-6) for c in read_as)
+        assert sum(v * v for v in read_as.values()) == pytest.approx(1.0, abs=1e-5)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(min_value=2, max_value=5), st.integers(min_value=0, max_value=2**16))
+def test_separable_intents_are_learned_whatever_the_order(intents: int, seed: int) -> None:
+    """Intents with words of their own (w0a, w0b, ... for the first) are separable: the
+    trainer must get every example right, whichever order it visits them in."""
+    names: list[Intent] = ["teach", "quit", "help", "list", "undo"][:intents]  # type: ignore[assignment]
+    examples = [(f"w{k}a w{k}b{j} w{k}c", names[k]) for k in range(intents) for j in range(3)]
+    near = IntentModel([t for t, _ in examples], [i for _, i in examples])
+    starts, columns, values, labels = near.training_rows()
+    made = linear_model.trained(
+        linear_model.SparseRows(starts, columns, values),
+        [int(k) for k in labels],
+        intents=near.intents,
+        features=len(near.columns),
+        seed=seed,
+    )
+    for text, intent in examples:
+        assert made.scores(*near.read(text)[1:]).best[0] == intent
+
+
+def test_saved_weights_are_used_only_when_their_shapes_fit() -> None:
+    intents: tuple[Intent, ...] = ("teach", "quit")
+    good = {"weights": np.zeros((5, 2), np.float32), "bias": np.zeros(2, np.float32)}
+    assert linear_model.fits(good, features=5, intents=intents)
+    assert not linear_model.fits(None, features=5, intents=intents)
+    assert not linear_model.fits(good, features=6, intents=intents)
+    assert not linear_model.fits({"weights": good["weights"]}, features=5, intents=intents)
+    broken = {**good, "bias": np.array([0.0, np.nan], np.float32)}
+    assert not linear_model.fits(broken, features=5, intents=intents)
+
+
+def test_the_cache_gives_back_what_was_saved(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path / "cache"))
+    weights, bias = np.arange(6, dtype=np.float32).reshape(3, 2), np.ones(2, np.float32)
+    key = weights_cache.key_of(["examples", "settings"])
+    assert weights_cache.load(key) is None
+    weights_cache.save(key, weights=weights, bias=bias)
+    saved = weights_cache.load(key)
+    assert saved is not None
+    assert np.array_equal(saved["weights"], weights)
+    assert np.array_equal(saved["bias"], bias)
+    assert [p.name for p in (tmp_path / "cache").iterdir()] == [f"intent-weights-{key}.npz"]
+
+
+def test_a_key_changes_with_any_part_and_its_order() -> None:
+    key = weights_cache.key_of(["a", "b"])
+    assert key == weights_cache.key_of(["a", "b"])
+    assert key != weights_cache.key_of(["b", "a"])
+    assert key != weights_cache.key_of(["ab"])
+    assert key != weights_cache.key_of(["a", "b", ""])
+
+
+def test_a_damaged_cache_file_reads_as_none(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path))
+    key = weights_cache.key_of(["x"])
+    (tmp_path / f"intent-weights-{key}.npz").write_bytes(b"not a numpy archive")
+    assert weights_cache.load(key) is None
+
+
+def test_an_unwritable_cache_is_no_error(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    blocked = tmp_path / "a file"
+    blocked.write_text("in the way")
+    monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(blocked / "cache"))
+    weights_cache.save("k", weights=np.zeros((1, 1), np.float32), bias=np.zeros(1, np.float32))
+    assert weights_cache.load("k") is None
+
+
+def test_a_second_start_loads_the_weights_and_a_damaged_file_is_trained_again(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path))
+    reading_model._trained_linear.cache_clear()
+    first = reading_model.linear()
+    (saved,) = tmp_path.iterdir()
+    reading_model._trained_linear.cache_clear()
+
+    def no_training(*_: object, **__: object) -> None:
+        raise AssertionError("trained again although the weights were saved")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(linear_model, "trained", no_training)
+        again = reading_model.linear()
+    assert np.array_equal(again.weights, first.weights)
+    saved.write_bytes(b"damaged")
+    reading_model._trained_linear.cache_clear()
+    mended = reading_model.linear()
+    assert np.allclose(mended.weights, first.weights)
+    assert understand("forget the reading desk", names=["reading desk"]).intent == "forget"
+    reading_model._trained_linear.cache_clear()
