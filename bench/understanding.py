@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from bench.timing import percentile, print_table
+from scenechat.dialogue.reading_model import warm_up
 from scenechat.dialogue.understanding import ASK_BELOW, read, refused
 from scenechat.grounding import DEFAULT_SYNONYMS
 
@@ -97,7 +98,8 @@ def _padding(count: int) -> list[tuple[int, str]]:
 
 def evaluate(lines: list[dict[str, Any]], *, names: list[str]) -> Evaluation:
     result = Evaluation()
-    read("warm up", names=names, things=TABLE_THINGS)
+    warm_up().join()  # the model, the language and the templates, as the chat builds them
+    read("where is the cup", names=names, things=TABLE_THINGS)  # and these names indexed
     for line in lines:
         started = time.perf_counter()
         reading = read(line["text"], names=names, things=TABLE_THINGS)

@@ -14,6 +14,7 @@ import math
 from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import numpy.typing as npt
@@ -38,14 +39,20 @@ def features(plain: str) -> Counter[str]:
     words = plain.split(" ") if plain else []
     counts: Counter[str] = Counter()
     for word in words:
-        counts["w:" + word] += 1
-        padded = f" {word} "
-        for n in CHAR_GRAMS:
-            for i in range(max(1, len(padded) - n + 1)):
-                counts["c:" + padded[i : i + n]] += 1
-    for first, second in itertools.pairwise(words):
-        counts[f"b:{first} {second}"] += 1
+        counts.update(_word_features(word))
+    counts.update(f"b:{first} {second}" for first, second in itertools.pairwise(words))
     return counts
+
+
+@lru_cache(maxsize=16_384)
+def _word_features(word: str) -> tuple[str, ...]:
+    """A word and its character grams (with word boundaries): the same words come again and
+    again, so they are spelt out once."""
+    padded = f" {word} "
+    grams = (
+        "c:" + padded[i : i + n] for n in CHAR_GRAMS for i in range(max(1, len(padded) - n + 1))
+    )
+    return ("w:" + word, *grams)
 
 
 def _weight(feature: str, count: int) -> float:
@@ -92,15 +99,22 @@ class IntentModel:
                 rows, values = postings.setdefault(f, ([], []))
                 rows.append(row)
                 values.append(v / norm)
-        self._postings: dict[str, tuple[IntArray, FloatArray]] = {
-            f: (np.array(r, dtype=np.int64), np.array(v)) for f, (r, v) in postings.items()
-        }
         self._examples = total
-        self._unit = {f: _weight(f, 1) * idf for f, idf in self._idf.items() if f in self._postings}
+        self.columns: dict[str, int] = {f: j for j, f in enumerate(postings)}
+        """Each feature's column, for the linear model trained on the same vectors."""
+        lengths = [len(rows) for rows, _ in postings.values()]
+        self._column_starts: IntArray = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+        self._rows: IntArray = np.fromiter(
+            (r for rows, _ in postings.values() for r in rows), dtype=np.int64
+        )
+        self._values: FloatArray = np.fromiter(
+            (v for _, values in postings.values() for v in values), dtype=np.float64
+        )
+        """The examples' unit vectors by column: the rows that have each feature, and its value."""
+        self._once = np.array([_weight(f, 1) * self._idf[f] for f in postings])
         """A feature's weight when it occurs once, as it nearly always does in an utterance."""
         self._words = frozenset(f[2:] for f in frequency if f.startswith("w:"))
-        self.columns: dict[str, int] = {f: j for j, f in enumerate(self._postings)}
-        """Each feature's column, for the linear model trained on the same vectors."""
+        self._parts: dict[int, tuple[IntArray, IntArray, FloatArray, int]] = {}
 
     @property
     def intents(self) -> tuple[Intent, ...]:
@@ -118,10 +132,8 @@ class IntentModel:
     def read(self, plain: str) -> tuple[Scores, IntArray, npt.NDArray[np.float32]]:
         """The scores of `plain`, and its unit TF-IDF vector as (columns, values) for the
         linear model trained on the same vectors (features are counted once for both)."""
-        vector = self._vector(features(plain))
-        weights = np.fromiter(vector.values(), dtype=np.float64, count=len(vector))
-        norm = math.sqrt(float(weights @ weights)) or 1.0
-        similarity = self._similarities(vector, weights / norm)
+        columns, unit = self._vector(features(plain))
+        similarity = self._similarities(columns, unit)
         best = np.maximum.reduceat(similarity, self._starts)
         rest = np.where(similarity >= best[self._label], -1.0, similarity)
         second = np.maximum(np.maximum.reduceat(rest, self._starts), 0.0)
@@ -130,38 +142,80 @@ class IntentModel:
         mean = (best + second) / NEIGHBOURS
         order = np.argsort(-mean, kind="stable")
         scores = Scores(tuple((self._intents[k], float(mean[k])) for k in order))
-        columns = np.fromiter((self.columns[f] for f in vector), dtype=np.int64, count=len(vector))
-        return scores, columns, (weights / norm).astype(np.float32)
+        return scores, columns, unit.astype(np.float32)
 
     def training_rows(self) -> tuple[IntArray, IntArray, npt.NDArray[np.float32], IntArray]:
         """Every example's unit vector in compressed sparse rows (starts, columns, values),
         and its intent's index."""
-        rows = np.concatenate([r for r, _ in self._postings.values()])
-        values = np.concatenate([v for _, v in self._postings.values()]).astype(np.float32)
-        columns = np.repeat(
-            np.arange(len(self._postings)), [len(r) for r, _ in self._postings.values()]
+        columns = np.repeat(np.arange(len(self.columns)), np.diff(self._column_starts))
+        order = np.lexsort((columns, self._rows))
+        starts = np.searchsorted(self._rows[order], np.arange(self._examples + 1))
+        return starts, columns[order], self._values[order].astype(np.float32), self._label
+
+    def _vector(self, counts: Counter[str]) -> tuple[IntArray, FloatArray]:
+        """The unit TF-IDF vector of an utterance's feature counts, as (columns, values)."""
+        found = [(self.columns[f], f, n) for f, n in counts.items() if f in self.columns]
+        columns = np.fromiter((j for j, _, _ in found), dtype=np.int64, count=len(found))
+        weights = self._once[columns]
+        for k, (_, f, n) in enumerate(found):
+            if n > 1:
+                weights[k] = _weight(f, n) * self._idf[f]
+        norm = math.sqrt(float(weights @ weights)) or 1.0
+        return columns, weights / norm
+
+    def score_of(
+        self, plain: str, intent: Intent
+    ) -> tuple[float, IntArray, npt.NDArray[np.float32]]:
+        """One intent's score as `read` gives it, and the vector, comparing `plain` with that
+        intent's examples only (a second look at an utterance costs a tenth of the first)."""
+        columns, unit = self._vector(features(plain))
+        column_starts, rows, values, size = self._part(self._intents.index(intent))
+        similarity = _cosines(column_starts, rows, values, columns, unit, size=size)
+        best = float(similarity.max())
+        nearest = similarity >= best
+        rest = float(similarity[~nearest].max(initial=0.0))
+        second = best if int(nearest.sum()) > 1 else max(rest, 0.0)
+        return (best + second) / NEIGHBOURS, columns, unit.astype(np.float32)
+
+    def _part(self, index: int) -> tuple[IntArray, IntArray, FloatArray, int]:
+        """One intent's examples by column, as `_column_starts`, `_rows`, `_values` are for
+        all, and how many examples it has."""
+        if index not in self._parts:
+            first = int(self._starts[index])
+            end = int(self._starts[index + 1]) if index + 1 < len(self._starts) else self._examples
+            mine = (self._rows >= first) & (self._rows < end)
+            columns = np.repeat(np.arange(len(self.columns)), np.diff(self._column_starts))[mine]
+            starts = np.searchsorted(columns, np.arange(len(self.columns) + 1)).astype(np.int64)
+            self._parts[index] = (starts, self._rows[mine] - first, self._values[mine], end - first)
+        return self._parts[index]
+
+    def _similarities(self, columns: IntArray, unit: FloatArray) -> FloatArray:
+        return _cosines(
+            self._column_starts, self._rows, self._values, columns, unit, size=self._examples
         )
-        order = np.lexsort((columns, rows))
-        starts = np.searchsorted(rows[order], np.arange(self._examples + 1))
-        return starts, columns[order], values[order], self._label
 
-    def _vector(self, counts: Counter[str]) -> dict[str, float]:
-        unit = self._unit
-        return {
-            f: unit[f] if n == 1 else _weight(f, n) * self._idf[f]
-            for f, n in counts.items()
-            if f in unit
-        }
 
-    def _similarities(self, vector: dict[str, float], unit: FloatArray) -> FloatArray:
-        if not vector:
-            return np.zeros(self._examples)
-        postings = [self._postings[f] for f in vector]
-        rows = np.concatenate([r for r, _ in postings])
-        lengths = [len(r) for r, _ in postings]
-        query = np.repeat(unit, lengths)
-        values = np.concatenate([v for _, v in postings]) * query
-        return np.bincount(rows, weights=values, minlength=self._examples).astype(np.float64)
+def _cosines(
+    column_starts: IntArray,
+    rows: IntArray,
+    values: FloatArray,
+    columns: IntArray,
+    unit: FloatArray,
+    *,
+    size: int,
+) -> FloatArray:
+    """The cosine of every example with the unit vector (`columns`, `unit`), the examples
+    given by column: one gather over the columns' postings and one bincount, no Python loop."""
+    if len(columns) == 0 or size == 0:
+        return np.zeros(size)
+    starts = column_starts[columns]
+    lengths = column_starts[columns + 1] - starts
+    ends = np.cumsum(lengths)
+    if ends[-1] == 0:
+        return np.zeros(size)
+    at = np.arange(ends[-1]) + np.repeat(starts - (ends - lengths), lengths)
+    weights = values[at] * np.repeat(unit, lengths)
+    return np.bincount(rows[at], weights=weights, minlength=size).astype(np.float64)
 
 
 def trained(pairs: Iterable[tuple[str, Intent]]) -> IntentModel:

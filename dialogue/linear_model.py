@@ -70,6 +70,11 @@ class LinearIntentModel:
             return self.bias.copy()
         return np.asarray(values @ self.weights[columns] + self.bias, dtype=np.float32)
 
+    def decision_of(self, columns: IntArray, values: FloatArray, intent: Intent) -> float:
+        """One intent's decision value."""
+        k = self.intents.index(intent)
+        return float(values @ self.weights[columns, k] + self.bias[k])
+
     def scores(self, columns: IntArray, values: FloatArray) -> Scores:
         decided = self.decision(columns, values)
         order = np.argsort(-decided, kind="stable")

@@ -19,7 +19,7 @@ from scenechat.dialogue.language import FREE_SLOTS, Example, forms, things
 from scenechat.dialogue.request import Intent
 from scenechat.dialogue.slot_reading import ARTICLES
 from scenechat.dialogue.slot_values import DIRECTIONS, NUMBERS
-from scenechat.dialogue.wording import Wording, words_of
+from scenechat.dialogue.wording import Wording, is_slip, words_of
 from scenechat.grounding.referring import RELATION_PHRASES
 
 SCENE, THING, NUMBER = "xscene", "xthing", "xnumber"
@@ -183,6 +183,15 @@ def intent_scores(plain: str) -> Scores:
     return Scores(tuple(sorted(mixed, key=lambda item: -item[1])))
 
 
+def intent_score(plain: str, intent: Intent) -> float:
+    """One intent's score as `intent_scores` gives it, at a fraction of the cost."""
+    near, columns, values = model().score_of(plain, intent)
+    if len(columns) == 0:
+        return near
+    separating = linear()
+    return near + LINEAR_WEIGHT * separating.decision_of(columns, values, intent)
+
+
 def linear() -> linear_model.LinearIntentModel:
     """The linear intent model, trained once on the neighbours' vectors."""
     with _BUILDING:
@@ -227,10 +236,26 @@ def language() -> frozenset[str]:
             for slot, value in ex.slots:
                 outside = outside.replace(f"[{value}]({slot})", " ")
             counts.update(w.text for w in words_of(outside, language=frozenset(), fix=False).words)
-    words = {w for w, n in counts.items() if n >= 2}
+    words = {w for w, n in counts.items() if n >= 2 and not _slip_of_a_commoner(w, counts)}
     vocabulary = " ".join([*(p for p, _ in RELATION_PHRASES), *DIRECTIONS, *NUMBERS])
     words.update(vocabulary.split())
     return frozenset(w for w in words if w.isalpha() and w not in (SCENE, THING)) | ARTICLES
+
+
+TYPO_RARITY = 10
+"""A word written this many times less often than a word it is a slip of is that word's typo
+("waht", "teh" in examples written with typos on purpose), not a word of the language."""
+
+
+def _slip_of_a_commoner(word: str, counts: Counter[str]) -> bool:
+    from rapidfuzz import process  # noqa: PLC0415 - with the language, on the warm-up thread
+    from rapidfuzz.distance import OSA  # noqa: PLC0415
+
+    common = [w for w, n in counts.items() if n >= TYPO_RARITY * counts[word]]
+    return any(
+        is_slip(word, str(other))
+        for other, _, _ in process.extract(word, common, scorer=OSA.distance, score_cutoff=2)
+    )
 
 
 def warm_up() -> threading.Thread:
@@ -239,7 +264,7 @@ def warm_up() -> threading.Thread:
     from scenechat.dialogue.slot_reading import templates  # noqa: PLC0415 - same layer, later
 
     worker = threading.Thread(
-        target=lambda: (model(), linear(), language(), templates()),
+        target=lambda: (model(), linear(), intent_score("x", "teach"), language(), templates()),
         name="scenechat-language",
         daemon=True,
     )

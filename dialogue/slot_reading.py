@@ -39,8 +39,12 @@ LEADING_WORDS = frozenset(
 """Words before a name that are not part of it ("the scene called library", "this setup the
 office desk", "where did the blue mug end up"), unless they are all there is."""
 PRONOUNS = frozenset({"it", "this", "that", "them", "these", "those", "one", "here", "there"})
-PERSONS = frozenset({"me", "us", "you", "him", "them", "i", "we"})
-"""Never the first word of a scene name: "teach me some spanish" names no scene."""
+NEVER_FIRST_IN_A_NAME = frozenset(
+    {"me", "us", "you", "him", "them", "i", "we"}
+    | {"to", "for", "with", "about", "from", "of", "at", "by", "into"}
+)
+"""A scene name is a noun phrase: it never starts with a person or a preposition ("teach me
+some spanish", "remember to call the dentist" name no scene)."""
 NAME_SLOTS = frozenset({"name", "other", "new_name"})
 FUNCTION_WORDS = (
     ARTICLES
@@ -315,7 +319,9 @@ def _slots(
             first = starts.index(match.start(name))
             last = first + value.count(" ")
             cut = _trimmed(wording, kept[first : last + 1])
-            if cut is None or (name in NAME_SLOTS and cut.split()[0].casefold() in PERSONS):
+            if cut is None or (
+                name in NAME_SLOTS and cut.split()[0].casefold() in NEVER_FIRST_IN_A_NAME
+            ):
                 return None
             slots[name] = cut
         else:

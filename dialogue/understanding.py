@@ -26,6 +26,7 @@ from scenechat.dialogue.reading_model import (
     THING,
     Names,
     delexicalised,
+    intent_score,
     intent_scores,
     language,
     model,
@@ -144,7 +145,7 @@ def _with_names_placed(
     for intent, reading in slot_readings.items():
         if intent in NAMING and reading.slot_words:
             text = delexicalised(wording, known, things, names_at=reading.slot_words)
-            placed = intent_scores(text).of(reading.form.intent)
+            placed = intent_score(text, reading.form.intent)
             rescored[reading.form.intent] = max(rescored[reading.form.intent], placed)
     return Scores(tuple(sorted(rescored.items(), key=lambda item: -item[1])))
 

@@ -105,7 +105,9 @@ SPELLINGS: Mapping[str, str] = {
 by their symbols."""
 
 SHORT_WORD = 4
-"""Words this long or shorter are corrected only for a slip (see `_slip`)."""
+"""Words this long or shorter are corrected only for a slip (see `is_slip`)."""
+SHORT_TYPO_SCORE = 0.6
+"""How close a short word must be to be looked at as a slip at all ("teh" and "the": 0.67)."""
 TYPO_SCORE = 0.75
 """A word this close to a word of the language (1 - edits / length, a swap of two letters one
 edit) is taken as that word."""
@@ -174,21 +176,62 @@ def _fixed(word: str, language: frozenset[str]) -> str:
     from rapidfuzz import process  # noqa: PLC0415 - loaded with the first unknown word
     from rapidfuzz.distance import OSA  # noqa: PLC0415
 
-    for candidate, _, _ in process.extract(
-        word, language, scorer=OSA.normalized_similarity, score_cutoff=TYPO_SCORE, limit=3
-    ):
-        if len(word) > SHORT_WORD or _slip(word, candidate):
+    cutoff = TYPO_SCORE if len(word) > SHORT_WORD else SHORT_TYPO_SCORE
+    found = process.extract(
+        word, language, scorer=OSA.normalized_similarity, score_cutoff=cutoff, limit=5
+    )
+    for candidate, _, _ in sorted(found, key=lambda c: (-c[1], not _reordered(word, c[0]))):
+        if len(candidate) < 3:
+            continue  # "cup" is not a slip of "up", nor "one" of "on"
+        if is_slip(word, candidate) or (len(word) > SHORT_WORD and not _other_key(word, candidate)):
             return str(candidate)
     return word
 
 
-def _slip(word: str, candidate: str) -> bool:
+_KEY_ROWS = ("qwertyuiop", "asdfghjkl", "zxcvbnm")
+_KEY_AT = {
+    key: (row, column + 0.5 * row)
+    for row, keys in enumerate(_KEY_ROWS)
+    for column, key in enumerate(keys)
+}
+
+
+def _next_keys(first: str, second: str) -> bool:
+    """Whether two letters sit side by side on a QWERTY keyboard (a finger slips to them)."""
+    if first not in _KEY_AT or second not in _KEY_AT:
+        return False
+    (row, column), (other_row, other_column) = _KEY_AT[first], _KEY_AT[second]
+    return abs(row - other_row) <= 1 and abs(column - other_column) <= 1
+
+
+def _other_key(word: str, candidate: str) -> bool:
+    """Whether `candidate` differs from `word` in one letter only, one that is not next to it
+    on the keyboard: a different word ("water", "later"), not a typo of it ("wjat", "what")."""
+    if len(word) != len(candidate):
+        return False
+    differ = [(a, b) for a, b in zip(word, candidate, strict=True) if a != b]
+    return len(differ) == 1 and not _next_keys(*differ[0])
+
+
+def is_slip(word: str, candidate: str) -> bool:
     """A short word is corrected only for a slip of the fingers, not a different word: two
-    letters swapped ("thsi", "teh"), one left out ("ths") or typed twice ("whyy"); "left" is
-    never "lift"."""
+    letters swapped ("thsi", "teh"), one left out ("ths") or typed twice ("whyy"), or a key
+    next to the right one ("wjat"); "left" is never "lift", "water" never "later"."""
+    if _reordered(word, candidate):
+        return True
+    return len(word) == len(candidate) and _one_key_off(word, candidate)
+
+
+def _reordered(word: str, candidate: str) -> bool:
+    """The same letters in another order, or one letter more or fewer."""
     if sorted(word) == sorted(candidate):
         return True
     longer, shorter = (candidate, word) if len(candidate) > len(word) else (word, candidate)
     return len(longer) == len(shorter) + 1 and any(
         longer[:i] + longer[i + 1 :] == shorter for i in range(len(longer))
     )
+
+
+def _one_key_off(word: str, candidate: str) -> bool:
+    differ = [(a, b) for a, b in zip(word, candidate, strict=True) if a != b]
+    return len(differ) == 1 and _next_keys(*differ[0])

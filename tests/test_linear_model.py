@@ -81,6 +81,15 @@ def test_the_model_is_trained_on_the_vectors_it_reads() -> None:
         assert sum(v * v for v in read_as.values()) == pytest.approx(1.0, abs=1e-5)
 
 
+def test_a_second_look_at_one_intent_scores_as_the_first() -> None:
+    """`score_of` compares with one intent's examples only; it must agree with `read`."""
+    near, _ = _trained(EXAMPLES)
+    for said in ["call this the tea corner", "bye", "how similar is the desk", "zzz", ""]:
+        scores, _, _ = near.read(said)
+        for intent in near.intents:
+            assert near.score_of(said, intent)[0] == pytest.approx(scores.of(intent), abs=1e-9)
+
+
 @settings(max_examples=40, deadline=None)
 @given(st.integers(min_value=2, max_value=5), st.integers(min_value=0, max_value=2**16))
 def test_separable_intents_are_learned_whatever_the_order(intents: int, seed: int) -> None:
