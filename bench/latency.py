@@ -95,6 +95,7 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
     crowded = _crowded_table()
     first_prompt = _first_prompt_s()
     on_terminal = _first_prompt_on_terminal_s()
+    on_new_machine = _first_prompt_on_terminal_s(fresh_cache=True)
     turns = sum(len(v) for v in by_intent.values())
     print_table(
         f"Turn latency at {len(memory)} learned scenes ({turns} turns; ms as each turn reports)",
@@ -103,7 +104,8 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
     )
     print(
         f"  slowest turn {worst:.2f} ms (target {TARGET_MS:.0f} ms); first prompt after "
-        f"{first_prompt:.2f} s on a pipe, {on_terminal:.2f} s on a terminal (target "
+        f"{first_prompt:.2f} s on a pipe, {on_terminal:.2f} s on a terminal, "
+        f"{on_new_machine:.2f} s on a terminal with no trained weights cached yet (target "
         f"{FIRST_PROMPT_TARGET_S} s; {TERMINAL_PROMPT_TARGET_S} s on a terminal)"
     )
     print_table(
@@ -121,9 +123,10 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
         "slowest_turn_ms": worst,
         "first_prompt_s": first_prompt,
         "first_prompt_on_terminal_s": on_terminal,
+        "first_prompt_on_terminal_no_cache_s": on_new_machine,
         "targets_met": worst <= TARGET_MS
         and first_prompt <= FIRST_PROMPT_TARGET_S
-        and on_terminal <= TERMINAL_PROMPT_TARGET_S,
+        and max(on_terminal, on_new_machine) <= TERMINAL_PROMPT_TARGET_S,
     }
 
 
@@ -143,9 +146,11 @@ def _crowded_table() -> dict[str, dict[str, Any]]:
     return results
 
 
-def _first_prompt_on_terminal_s(*, runs: int = 3) -> float:
+def _first_prompt_on_terminal_s(*, runs: int = 3, fresh_cache: bool = False) -> float:
     """Seconds from starting `scenechat` on a pseudo-terminal (prompt_toolkit's line editor,
-    the recording on) until its prompt shows; the median of `runs` starts."""
+    the recording on) until its prompt shows; the median of `runs` starts. With
+    `fresh_cache`, each start finds no trained weights (as on a new machine) and trains them
+    on its warm-up thread while the prompt is drawn."""
     script = Path(sys.executable).with_name("scenechat")
     samples = []
     for _ in range(runs):
@@ -153,6 +158,8 @@ def _first_prompt_on_terminal_s(*, runs: int = 3) -> float:
             leader, follower = pty.openpty()
             environment = {**os.environ, "SCENECHAT_HOME": home, "TERM": "xterm",
                            "PROMPT_TOOLKIT_NO_CPR": "1"}  # fmt: skip
+            if fresh_cache:
+                environment["SCENECHAT_CACHE_DIR"] = f"{home}/cache"
             started = time.perf_counter()
             process = subprocess.Popen(
                 [str(script), "--memory", ":memory:", "--record", f"{home}/s.rrd"],

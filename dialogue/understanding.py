@@ -2,15 +2,17 @@
 
 Three steps, each over the one description of the language (language.toml):
 1. the words (wording.py): lower case, contractions spelt out, typos in the language's own
-   words fixed, every word still pointing at what was typed;
-2. the intent (intent_model.py): nearest examples, with learned scene names, object words and
-   numbers replaced by stand-in words, so "delete the breakfast table" (a scene) and "delete the
-   red mug" (an object) look like what they are;
-3. the slots (slot_reading.py): the best template of each likely intent; a matching template
-   also counts for its intent.
+   words fixed (slips of the fingers, never one word into another), every word still
+   pointing at what was typed;
+2. the intent (reading_model.py): how near the nearest examples are (intent_model.py) plus
+   how far a linear SVM puts the utterance on each intent's side (linear_model.py), with
+   learned scene names, object words and numbers replaced by stand-in words, so "delete the
+   breakfast table" (a scene) and "delete the red mug" (an object) look like what they are;
+3. the slots (slot_reading.py): the best template of each likely intent, a matching template
+   also counting for its intent; what the slots name is resolved against the learned scenes
+   and the things a table holds (slot_grounding.py).
 The result carries a confidence in [0, 1]; the manager asks instead of acting below
-`ASK_BELOW`, and confirms a memory-changing reading below `CONFIRM_BELOW`.
-"""
+`ASK_BELOW`, and confirms a memory-changing reading below `CONFIRM_BELOW`."""
 
 from __future__ import annotations
 
@@ -33,6 +35,12 @@ from scenechat.dialogue.reading_model import (
     name_index,
 )
 from scenechat.dialogue.request import Intent, Request
+from scenechat.dialogue.slot_grounding import (
+    clean_name,
+    ending_in_names,
+    names_a_thing,
+    renamed_apart,
+)
 from scenechat.dialogue.slot_reading import SlotReading, read_slots
 from scenechat.dialogue.wording import Wording, words_of
 
@@ -103,8 +111,10 @@ def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) ->
         return Reading(Request("unknown"))
     scores = intent_scores(plain)
     likely = [intent for intent, _ in scores.ranked[:4]]
-    slot_readings = _ending_in_names(read_slots(wording, likely, language=language()), known)
-    slot_readings = _renamed_apart(slot_readings, wording, known)
+    slot_readings = ending_in_names(
+        read_slots(wording, likely, language=language()), known, about=ABOUT_LEARNED
+    )
+    slot_readings = renamed_apart(slot_readings, wording, known)
     scores = _with_names_placed(scores, slot_readings, wording, known, thing_words)
     ranked = _ranked(scores, slot_readings, names=known, things=thing_words)
     best = _request(ranked[0], slot_readings, wording)
@@ -148,55 +158,6 @@ def _with_names_placed(
             placed = intent_score(text, reading.form.intent)
             rescored[reading.form.intent] = max(rescored[reading.form.intent], placed)
     return Scores(tuple(sorted(rescored.items(), key=lambda item: -item[1])))
-
-
-def _ending_in_names(slot_readings: dict[str, SlotReading], known: Names) -> dict[str, SlotReading]:
-    """Readings about learned scenes whose name phrase is not a learned name but ends in one,
-    with that name: in "is this anything like a breakfast table" the template of "is this a
-    [breakfast table](name)" took "anything like a breakfast table" for the name."""
-    mended = dict(slot_readings)
-    for intent, reading in slot_readings.items():
-        if intent not in ABOUT_LEARNED:
-            continue
-        slots = dict(reading.slots)
-        for slot in ("name", "other"):
-            said = str(slots.get(slot, "")).casefold()
-            if said and said not in known.folded and (name := _known_ending(said, known)):
-                slots[slot] = " ".join(str(slots[slot]).split()[-len(name.split()) :])
-        if slots != reading.slots:
-            mended[intent] = replace(reading, slots=slots)
-    return mended
-
-
-def _renamed_apart(
-    slot_readings: dict[str, SlotReading], wording: Wording, known: Names
-) -> dict[str, SlotReading]:
-    """A rename whose two names were said side by side ("call the tea corner tea nook"), cut
-    after the longest learned name they begin with rather than after the first word."""
-    reading = slot_readings.get("rename")
-    if reading is None or "name" not in reading.slots or "new_name" not in reading.slots:
-        return slot_readings
-    name, new_name = str(reading.slots["name"]), str(reading.slots["new_name"])
-    side_by_side = f"{name} {new_name}".casefold()
-    if name.casefold() in known.folded or side_by_side not in wording.typed.casefold():
-        return slot_readings
-    words = side_by_side.split(" ")
-    typed = f"{name} {new_name}".split(" ")
-    for k in range(len(words) - 1, 0, -1):
-        if " ".join(words[:k]) in known.folded:
-            new = clean_name(" ".join(typed[k:]).lstrip("-=>: "))
-            slots = {**reading.slots, "name": " ".join(typed[:k]), "new_name": new}
-            return {**slot_readings, "rename": replace(reading, slots=slots)}
-    return slot_readings
-
-
-def _known_ending(said: str, known: Names) -> str | None:
-    """The longest learned name that the phrase `said` ends in, after a word boundary."""
-    words = said.split()
-    return next(
-        (" ".join(words[k:]) for k in range(1, len(words)) if " ".join(words[k:]) in known.folded),
-        None,
-    )
 
 
 def _names_known(reading: SlotReading, known: Names) -> bool:
@@ -320,7 +281,9 @@ def _corrected(wording: Wording, *, keep: frozenset[int]) -> str | None:
 def _about_what_exists(
     request: Request, *, names: Mapping[str, str], things: frozenset[str]
 ) -> Request:
-    """An action on a phrase that names a learned scene and no object is about the scene."""
+    """An action on a phrase that names a learned scene and no object is about the scene; a
+    question or change about objects that names nothing a table holds ("where is Rome", "take
+    out the bin") is not about the table (a new object may be anything)."""
     folded = names
     if request.intent == "edit" and request.action == "remove" and request.object:
         phrase = request.object.casefold()
@@ -341,6 +304,11 @@ def _about_what_exists(
                 confidence=request.confidence,
                 corrected=request.corrected,
             )
+    on_the_table = request.intent in ABOUT_OBJECTS and request.action != "put"
+    if on_the_table and not names_a_thing(
+        request.object, request.landmark, things=things
+    ):  # "where is Rome"
+        return Request("out_of_domain", confidence=request.confidence)
     return request
 
 
@@ -349,11 +317,6 @@ def _closest(scores: Scores) -> str | None:
     intent = next((i for i, _ in scores.ranked if i not in ("out_of_domain", "unknown")), None)
     form = next((f for f in forms() if f.intent == intent and f.say), None)
     return form.say[0] if form else None
-
-
-def clean_name(raw: str) -> str:
-    """A scene name as the person wrote it, without quotes or white space at its ends."""
-    return " ".join(raw.split()).strip("\"'`\u201c\u201d\u2018\u2019").strip()
 
 
 def bare_name(typed: str) -> str:

@@ -15,6 +15,7 @@ from scenechat.dialogue import DialogueManager
 from scenechat.dialogue.language import completions, forms, help_text, readme_table
 from scenechat.dialogue.manager import HANDLERS
 from scenechat.dialogue.request import INTENTS, Request
+from scenechat.dialogue.slot_grounding import names_a_thing
 from scenechat.dialogue.understanding import CONFIRM_BELOW, read, refused
 from scenechat.grounding import demo_frame
 from scenechat.memory import IN_MEMORY, SceneMemory
@@ -110,6 +111,18 @@ def test_places_and_things_off_the_table_are_not_looked_for() -> None:
     """Asking where Rome is is not a question about the table; where the kettle is, is."""
     assert refused(read("where is Rome", names=SCENES, things=THINGS))
     assert not refused(read("where is the kettle", names=SCENES, things=THINGS))
+
+
+@pytest.mark.parametrize(
+    ("phrase", "names_one"),
+    [("cup", True), ("red mug", True), ("bok", True), ("B2", True), ("the red one", True),
+     ("Rome", False), ("the eiffel tower", False), ("bathroom", False)],
+)  # fmt: skip
+def test_a_phrase_names_a_thing_by_kind_id_misspelling_or_stand_in(
+    phrase: str, names_one: bool
+) -> None:
+    things = frozenset({"book", "cup", "mug", "b", "c"})
+    assert names_a_thing(phrase.casefold(), things=things) is names_one
 
 
 def test_an_edit_without_an_action_changes_nothing_on_the_table() -> None:
