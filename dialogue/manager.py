@@ -249,7 +249,7 @@ class DialogueManager:
             return asked
         self._wait_for_percepts(request)
         turn = HANDLERS[request.intent](ctx, utterance, request)
-        if request.corrected is not None:
+        if request.corrected is not None and turn.intent != "unknown":  # not for a refusal
             reply = f"(I took that as \u201c{request.corrected}\u201d.) {turn.reply}"
             turn = replace(turn, reply=reply)
         return turn

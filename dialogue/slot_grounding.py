@@ -14,7 +14,7 @@ from dataclasses import replace
 
 from scenechat.dialogue.reading_model import Names
 from scenechat.dialogue.request import Intent
-from scenechat.dialogue.slot_reading import SlotReading
+from scenechat.dialogue.slot_reading import ARTICLES, DEMONSTRATIVES, SlotReading
 from scenechat.dialogue.wording import Wording, is_slip
 
 
@@ -54,7 +54,10 @@ def renamed_apart(
     typed = f"{name} {new_name}".split(" ")
     for k in range(len(words) - 1, 0, -1):
         if " ".join(words[:k]) in known.folded:
-            new = clean_name(" ".join(typed[k:]).lstrip("-=>: "))
+            rest = clean_name(" ".join(typed[k:]).lstrip("-=>: ")).split(" ")
+            while len(rest) > 1 and rest[0].casefold() in ARTICLES | DEMONSTRATIVES:
+                rest = rest[1:]  # "call the tea corner the tea nook": not "the tea nook"
+            new = " ".join(rest)
             slots = {**reading.slots, "name": " ".join(typed[:k]), "new_name": new}
             return {**slot_readings, "rename": replace(reading, slots=slots)}
     return slot_readings

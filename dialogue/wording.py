@@ -106,6 +106,9 @@ by their symbols."""
 
 SHORT_WORD = 4
 """Words this long or shorter are corrected only for a slip (see `is_slip`)."""
+SUBSTITUTED_FROM = 3
+"""A word longer than this may have one letter hit on a neighbouring key ("wjat"); a shorter
+one is too easily another word ("buy", "but")."""
 SHORT_TYPO_SCORE = 0.6
 """How close a short word must be to be looked at as a slip at all ("teh" and "the": 0.67)."""
 TYPO_SCORE = 0.75
@@ -219,7 +222,11 @@ def is_slip(word: str, candidate: str) -> bool:
     next to the right one ("wjat"); "left" is never "lift", "water" never "later"."""
     if _reordered(word, candidate):
         return True
-    return len(word) == len(candidate) and _one_key_off(word, candidate)
+    return (
+        len(word) > SUBSTITUTED_FROM
+        and len(word) == len(candidate)
+        and _one_key_off(word, candidate)
+    )
 
 
 def _reordered(word: str, candidate: str) -> bool:

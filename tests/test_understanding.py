@@ -89,6 +89,8 @@ def test_every_intent_has_examples_and_every_example_reads_as_its_own_intent() -
         # two names side by side: cut after the learned one
         ("from now on call the study corner homework nook", "rename",
          {"name": "study corner", "new_name": "homework nook"}),
+        ("call the tea corner the tea nook from now on", "rename",
+         {"name": "tea corner", "new_name": "tea nook"}),
         ("teach me some french", "out_of_domain", {}),  # no scene is named "me some french"
         ("where is the stapler?", "locate", {"object": "stapler"}),  # a thing on a table
         ("where did the red mug end up", "locate", {"object": "red mug"}),
