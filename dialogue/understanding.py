@@ -162,16 +162,17 @@ def _with_names_placed(
 
 def _names_known(reading: SlotReading, known: Names) -> bool:
     said = [str(reading.slots[s]).casefold() for s in ("name", "other") if s in reading.slots]
-    if all(s in known.folded for s in said):
-        return True
+    return all(s in known.folded or _spelt_close(s, known.folded_names) for s in said)
+
+
+@lru_cache(maxsize=64)
+def _spelt_close(said: str, names: tuple[str, ...]) -> bool:
+    """Whether a learned name is spelt close to `said` (several readings of one utterance ask
+    about the same phrase: the search over the names is done once)."""
     from rapidfuzz import fuzz, process  # noqa: PLC0415 - loaded with the first name said
 
-    return all(
-        s in known.folded
-        or process.extractOne(s, known.folded_names, scorer=fuzz.ratio,
-                              score_cutoff=KNOWN_NAME_SCORE) is not None
-        for s in said
-    )  # fmt: skip
+    found = process.extractOne(said, names, scorer=fuzz.ratio, score_cutoff=KNOWN_NAME_SCORE)
+    return found is not None
 
 
 def _things_named(reading: SlotReading, things: frozenset[str]) -> bool:
