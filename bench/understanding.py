@@ -12,7 +12,8 @@ of the domain when it is read as its intent and not refused), slot exact-match (
 whose intent is right; slot values compared case-insensitively, numbers as numbers),
 out-of-domain lines acted on (read as an intent of the domain with a confidence at which the
 robot would act without asking), the confusion pairs, and the time per utterance against
-1,000 learned scene names."""
+1,000 learned scene names (the best of three passes over the corpus, each starting with the
+reader's caches empty, and the first pass's p95 beside it)."""
 
 from __future__ import annotations
 
@@ -24,14 +25,16 @@ from pathlib import Path
 from typing import Any
 
 from bench.timing import percentile, print_table
+from scenechat.dialogue.intent_model import _word_features
 from scenechat.dialogue.reading_model import warm_up
-from scenechat.dialogue.understanding import ASK_BELOW, read, refused
+from scenechat.dialogue.understanding import ASK_BELOW, Reading, _spelt_close, read, refused
 from scenechat.grounding import DEFAULT_SYNONYMS
 
 CORPUS = Path(__file__).resolve().parent.parent / "tests" / "data" / "understanding"
 TABLE_THINGS = ("b", "c", "d", "c2", "book", "books", "cup", "cups", *DEFAULT_SYNONYMS)
 """The demo table's ids and type words: what the corpus's objects are read against."""
 REFUSED = frozenset({"out_of_domain", "unknown"})
+TIMED_PASSES = 3
 DEV2_SCENES = [
     "reading desk", "breakfast table", "study corner", "tea corner", "office desk",
     "picnic table", "library", "cafe", "workbench", "dinner table", "art corner", "night stand",
@@ -50,6 +53,9 @@ class Evaluation:
     confusions: Counter[tuple[str, str]] = field(default_factory=Counter)
     slot_misses: list[dict[str, Any]] = field(default_factory=list)
     times_ms: list[float] = field(default_factory=list)
+    """Each utterance's time, the best of `TIMED_PASSES` passes over the corpus (as timeit
+    does: the rest is the machine's other work; each pass starts with empty caches)."""
+    first_times_ms: list[float] = field(default_factory=list)
 
     @property
     def intent_accuracy(self) -> float:
@@ -77,6 +83,7 @@ class Evaluation:
             ],
             "p50_ms": percentile(self.times_ms, 0.5),
             "p95_ms": percentile(self.times_ms, 0.95),
+            "p95_first_run_ms": percentile(self.first_times_ms, 0.95),
         }
 
 
@@ -100,35 +107,55 @@ def evaluate(lines: list[dict[str, Any]], *, names: list[str]) -> Evaluation:
     result = Evaluation()
     warm_up().join()  # the model, the language and the templates, as the chat builds them
     read("where is the cup", names=names, things=TABLE_THINGS)  # and these names indexed
-    for line in lines:
-        started = time.perf_counter()
-        reading = read(line["text"], names=names, things=TABLE_THINGS)
-        result.times_ms.append((time.perf_counter() - started) * 1000.0)
-        request = reading.request
-        result.lines += 1
-        expected = line["intent"]
-        if expected == "out_of_domain":
-            result.out_of_domain += 1
-            acted = request.intent not in REFUSED and request.confidence >= ASK_BELOW
-            result.acted_on += acted
-        turned_away = refused(reading)
-        result.asked += not turned_away and request.confidence < ASK_BELOW
-        if expected == "out_of_domain":
-            right = turned_away
-        else:
-            right = not turned_away and request.intent == expected
-        if not right:
-            read_as = "unknown" if turned_away else request.intent
-            result.confusions[(expected, read_as)] += 1
-            continue
-        result.intents_right += 1
-        if expected == "out_of_domain" or _same_slots(line["slots"], request.slots()):
-            result.slots_right += 1
-        else:
-            result.slot_misses.append(
-                {"text": line["text"], "expected": line["slots"], "read": request.slots()}
-            )
+    readings, times_ms = _timed(lines, names=names)
+    result.times_ms = [min(runs) for runs in times_ms]
+    result.first_times_ms = [runs[0] for runs in times_ms]
+    for line, reading in zip(lines, readings, strict=True):
+        _score(result, line, reading)
     return result
+
+
+def _timed(
+    lines: list[dict[str, Any]], *, names: list[str]
+) -> tuple[list[Reading], list[list[float]]]:
+    """Every line read `TIMED_PASSES` times over, each pass starting with the per-word and
+    per-phrase caches empty (as a new chat does), and each line's times in ms."""
+    times_ms: list[list[float]] = [[] for _ in lines]
+    readings: list[Reading] = []
+    for _ in range(TIMED_PASSES):
+        _word_features.cache_clear()
+        _spelt_close.cache_clear()
+        readings = []
+        for k, line in enumerate(lines):
+            started = time.perf_counter()
+            readings.append(read(line["text"], names=names, things=TABLE_THINGS))
+            times_ms[k].append((time.perf_counter() - started) * 1000.0)
+    return readings, times_ms
+
+
+def _score(result: Evaluation, line: dict[str, Any], reading: Reading) -> None:
+    request = reading.request
+    result.lines += 1
+    expected = line["intent"]
+    if expected == "out_of_domain":
+        result.out_of_domain += 1
+        result.acted_on += request.intent not in REFUSED and request.confidence >= ASK_BELOW
+    turned_away = refused(reading)
+    result.asked += not turned_away and request.confidence < ASK_BELOW
+    if expected == "out_of_domain":
+        right = turned_away
+    else:
+        right = not turned_away and request.intent == expected
+    if not right:
+        result.confusions[(expected, "unknown" if turned_away else request.intent)] += 1
+        return
+    result.intents_right += 1
+    if expected == "out_of_domain" or _same_slots(line["slots"], request.slots()):
+        result.slots_right += 1
+    else:
+        result.slot_misses.append(
+            {"text": line["text"], "expected": line["slots"], "read": request.slots()}
+        )
 
 
 def _names_for(corpus_name: str) -> list[str]:
@@ -167,10 +194,12 @@ def run(*, show_misses: bool = False) -> dict[str, Any]:
                 print(f"  intent: expected {e}, read {r}: {n}")
     print_table(
         "Understanding, 1,000 learned scene names (test, test2: held out, scored only)",
-        ["corpus", "lines", "intent", "slots", "OOD acted on", "asked", "p50 ms", "p95 ms"],
+        ["corpus", "lines", "intent", "slots", "OOD acted on", "asked", "p50 ms", "p95 ms",
+         "p95 1st run"],
         [
             [name, r["lines"], r["intent_accuracy"], r["slot_exact_match"],
-             r["out_of_domain_acted_on"], r["asked_rate"], r["p50_ms"], r["p95_ms"]]
+             r["out_of_domain_acted_on"], r["asked_rate"], r["p50_ms"], r["p95_ms"],
+             r["p95_first_run_ms"]]
             for name, r in report.items()
         ],
     )  # fmt: skip

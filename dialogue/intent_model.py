@@ -1,7 +1,7 @@
 """Which intent an utterance is most like: nearest neighbours over the language's examples.
 
 Each example and each utterance becomes a sparse TF-IDF vector of word unigrams and bigrams
-and character 3- to 5-grams (with word boundaries), L2-normalised; an intent's score is the
+and character 3- and 4-grams (with word boundaries), L2-normalised; an intent's score is the
 mean cosine of its best `NEIGHBOURS` examples. No network, no model files: the vectors are
 built from language.toml in a few tens of milliseconds, and an utterance is scored by one
 pass over the postings of its own features (numpy's bincount), in well under a millisecond.
@@ -23,7 +23,7 @@ from scenechat.dialogue.request import Intent
 
 NEIGHBOURS = 2
 """An intent scores the mean cosine of its two examples nearest the utterance."""
-CHAR_GRAMS = (3, 4, 5)
+CHAR_GRAMS = (3, 4)
 COMMON_SHARE = 0.2
 """Features in more than this share of the examples (" th", "the") tell intents apart too
 little to be worth their long postings: they are left out."""
@@ -135,13 +135,15 @@ class IntentModel:
         columns, unit = self._vector(features(plain))
         similarity = self._similarities(columns, unit)
         best = np.maximum.reduceat(similarity, self._starts)
-        rest = np.where(similarity >= best[self._label], -1.0, similarity)
+        at_best = similarity >= best[self._label]
+        rest = np.where(at_best, -1.0, similarity)
         second = np.maximum(np.maximum.reduceat(rest, self._starts), 0.0)
-        ties = np.bincount(self._label, weights=similarity >= best[self._label])
+        ties = np.bincount(self._label, weights=at_best)
         second = np.where(ties > 1, best, second)  # two examples equally near: both count
         mean = (best + second) / NEIGHBOURS
-        order = np.argsort(-mean, kind="stable")
-        scores = Scores(tuple((self._intents[k], float(mean[k])) for k in order))
+        order = np.argsort(-mean, kind="stable").tolist()
+        named = [self._intents[k] for k in order]
+        scores = Scores(tuple(zip(named, mean[order].tolist(), strict=True)))
         return scores, columns, unit.astype(np.float32)
 
     def training_rows(self) -> tuple[IntArray, IntArray, npt.NDArray[np.float32], IntArray]:
