@@ -218,15 +218,25 @@ def test_memory_never_changes_on_an_unclear_reading_without_a_question(lines: li
         asked = robot.context.question is not None  # it asked something (a name, yes or no)
 
 
-HELD_OUT_FLOOR = {"intent_accuracy": 0.955, "slot_exact_match": 0.955}
-HELD_OUT_CEILING = {"out_of_domain_acted_on": 0.02}
-"""The figures measured on the held-out corpus (bench/results), less a rounding margin: the
-language may get better, never worse, without this test being moved on purpose."""
+HELD_OUT_FLOOR = {
+    "test": {"intent_accuracy": 0.975, "slot_exact_match": 0.95},
+    "test2": {"intent_accuracy": 0.95, "slot_exact_match": 0.94},
+}
+HELD_OUT_CEILING = {
+    "test": {"out_of_domain_acted_on": 0.02},
+    "test2": {"out_of_domain_acted_on": 0.03},
+}
+"""The figures measured on the held-out corpora (bench/results: test 0.983 / 0.958 / 0.000,
+test2 0.957 / 0.949 / 0.022), less a rounding margin of a few lines: the language may get
+better, never worse, without this test being moved on purpose."""
+POOLS = {"test": "known_scenes", "test2": "known_scenes2"}
 
 
-def test_held_out_accuracy_does_not_fall() -> None:
-    figures = evaluate(corpus("test"), names=known_names(1000)).summary()
-    for key, floor in HELD_OUT_FLOOR.items():
+@pytest.mark.parametrize("held_out", ["test", "test2"])
+def test_held_out_accuracy_does_not_fall(held_out: str) -> None:
+    names = known_names(1000, pool=POOLS[held_out])
+    figures = evaluate(corpus(held_out), names=names).summary()
+    for key, floor in HELD_OUT_FLOOR[held_out].items():
         assert figures[key] >= floor, (key, figures[key])
-    for key, ceiling in HELD_OUT_CEILING.items():
+    for key, ceiling in HELD_OUT_CEILING[held_out].items():
         assert figures[key] <= ceiling, (key, figures[key])
