@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
-from scenechat.dialogue.language import FREE_SLOTS, Form, forms
+from scenechat.dialogue.language import FREE_SLOTS, Form, forms, things
 from scenechat.dialogue.slot_values import SLOT_PATTERNS, word_slot
 from scenechat.dialogue.wording import Wording, words_of
 
@@ -30,6 +30,7 @@ EDGE_FILLERS = frozenset(
     {"please", "thanks", "now", "again", "then", "robot", "ok", "so", "just", "one", "ones"}
 )
 """Words that are never the first or last word of a name or an object phrase."""
+OBJECT_SLOTS = frozenset({"object", "landmark"})
 SWALLOWED_COST = 0.75
 """What a word of the language inside a name or object phrase costs a template's fit."""
 LEADING_WORDS = frozenset(
@@ -271,6 +272,7 @@ def _best_reading(
     language: frozenset[str],
 ) -> SlotReading | None:
     best: SlotReading | None = None
+    objects = things()
     for template in candidates:
         if best is not None and best.fit >= template.literal_words:
             break  # most specific first: no later template can fit better
@@ -291,10 +293,12 @@ def _best_reading(
         )  # fmt: skip
         groups = match.groupdict()
         swallowed = sum(
-            word in language and word not in ARTICLES
+            word in language
+            and word not in ARTICLES
+            and not (name in OBJECT_SLOTS and word in objects)
             for name in FREE_SLOTS & groups.keys()
             for word in (groups[name] or "").split()
-        )
+        )  # an object word in an object phrase is where it belongs
         fit = template.literal_words - SWALLOWED_COST * swallowed
         if best is None or fit > best.fit:
             fixed = template.form.fixed
