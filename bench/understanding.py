@@ -26,8 +26,8 @@ from typing import Any
 
 from bench.timing import percentile, print_table
 from scenechat.dialogue.intent_model import _word_features
-from scenechat.dialogue.reading_model import warm_up
-from scenechat.dialogue.understanding import ASK_BELOW, Reading, _spelt_close, read, refused
+from scenechat.dialogue.reading_model import name_index, warm_up
+from scenechat.dialogue.understanding import ASK_BELOW, Reading, read, refused
 from scenechat.grounding import DEFAULT_SYNONYMS
 
 CORPUS = Path(__file__).resolve().parent.parent / "tests" / "data" / "understanding"
@@ -124,7 +124,7 @@ def _timed(
     readings: list[Reading] = []
     for _ in range(TIMED_PASSES):
         _word_features.cache_clear()
-        _spelt_close.cache_clear()
+        name_index.cache_clear()
         readings = []
         for k, line in enumerate(lines):
             started = time.perf_counter()

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import threading
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache, lru_cache
 
 from scenechat.dialogue import linear_model, weights_cache
@@ -31,6 +31,8 @@ class Names:
     words: frozenset[str]
     folded: dict[str, str]
     folded_names: tuple[str, ...]
+    spelt_close: dict[str, bool] = field(default_factory=dict, compare=False)
+    """Phrases already looked for among the names, and whether one was spelt close."""
 
 
 @lru_cache(maxsize=4)

@@ -162,17 +162,20 @@ def _with_names_placed(
 
 def _names_known(reading: SlotReading, known: Names) -> bool:
     said = [str(reading.slots[s]).casefold() for s in ("name", "other") if s in reading.slots]
-    return all(s in known.folded or _spelt_close(s, known.folded_names) for s in said)
+    return all(s in known.folded or _spelt_close(s, known) for s in said)
 
 
-@lru_cache(maxsize=64)
-def _spelt_close(said: str, names: tuple[str, ...]) -> bool:
+def _spelt_close(said: str, known: Names) -> bool:
     """Whether a learned name is spelt close to `said` (several readings of one utterance ask
-    about the same phrase: the search over the names is done once)."""
-    from rapidfuzz import fuzz, process  # noqa: PLC0415 - loaded with the first name said
+    about the same phrase: the search over the names is done once per phrase)."""
+    if said not in known.spelt_close:
+        from rapidfuzz import fuzz, process  # noqa: PLC0415 - loaded with the first name said
 
-    found = process.extractOne(said, names, scorer=fuzz.ratio, score_cutoff=KNOWN_NAME_SCORE)
-    return found is not None
+        found = process.extractOne(
+            said, known.folded_names, scorer=fuzz.ratio, score_cutoff=KNOWN_NAME_SCORE
+        )
+        known.spelt_close[said] = found is not None
+    return known.spelt_close[said]
 
 
 def _things_named(reading: SlotReading, things: frozenset[str]) -> bool:
