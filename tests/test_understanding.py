@@ -219,15 +219,15 @@ def test_memory_never_changes_on_an_unclear_reading_without_a_question(lines: li
 
 
 HELD_OUT_FLOOR = {
-    "test": {"intent_accuracy": 0.975, "slot_exact_match": 0.95},
-    "test2": {"intent_accuracy": 0.95, "slot_exact_match": 0.94},
+    "test": {"intent_accuracy": 0.98, "slot_exact_match": 0.95},
+    "test2": {"intent_accuracy": 0.955, "slot_exact_match": 0.94},
 }
 HELD_OUT_CEILING = {
     "test": {"out_of_domain_acted_on": 0.02},
-    "test2": {"out_of_domain_acted_on": 0.03},
+    "test2": {"out_of_domain_acted_on": 0.02},
 }
-"""The figures measured on the held-out corpora (bench/results: test 0.983 / 0.960 / 0.000,
-test2 0.957 / 0.953 / 0.022), less a rounding margin of a few lines: the language may get
+"""The figures measured on the held-out corpora (bench/results: test 0.990 / 0.958 / 0.000,
+test2 0.963 / 0.949 / 0.011), less a rounding margin of a few lines: the language may get
 better, never worse, without this test being moved on purpose."""
 POOLS = {"test": "known_scenes", "test2": "known_scenes2"}
 
