@@ -19,7 +19,7 @@ from scenechat.dialogue.language import FREE_SLOTS, Example, forms, things
 from scenechat.dialogue.request import Intent
 from scenechat.dialogue.slot_reading import ARTICLES
 from scenechat.dialogue.slot_values import DIRECTIONS, NUMBERS
-from scenechat.dialogue.wording import Wording, is_slip, words_of
+from scenechat.dialogue.wording import Wording, words_of
 from scenechat.grounding.referring import RELATION_PHRASES
 
 SCENE, THING, NUMBER = "xscene", "xthing", "xnumber"
@@ -245,8 +245,9 @@ def language() -> frozenset[str]:
 
 
 TYPO_RARITY = 10
-"""A word written this many times less often than a word it is a slip of is that word's typo
-("waht", "teh" in examples written with typos on purpose), not a word of the language."""
+"""A word written this many times less often than a word it is a slip of inside (see
+`_inner_slip`) is that word's typo ("waht", "teh", "forgt" in examples written with typos on
+purpose), not a word of the language."""
 
 
 def _slip_of_a_commoner(word: str, counts: Counter[str]) -> bool:
@@ -255,8 +256,19 @@ def _slip_of_a_commoner(word: str, counts: Counter[str]) -> bool:
 
     common = [w for w, n in counts.items() if n >= TYPO_RARITY * counts[word]]
     return any(
-        is_slip(word, str(other))
+        _inner_slip(word, str(other))
         for other, _, _ in process.extract(word, common, scorer=OSA.distance, score_cutoff=2)
+    )
+
+
+def _inner_slip(word: str, other: str) -> bool:
+    """Letters swapped ("waht"), or one left out or doubled inside the word ("forgt"): a
+    letter more or less at either end is often a word of its own ("alike", "them")."""
+    if len(word) == len(other):
+        return sorted(word) == sorted(other)
+    longer, shorter = (word, other) if len(word) > len(other) else (other, word)
+    return len(longer) == len(shorter) + 1 and any(
+        longer[:i] + longer[i + 1 :] == shorter for i in range(1, len(longer) - 1)
     )
 
 

@@ -178,6 +178,8 @@ def _template(form: Form, marked: str) -> Template | None:
                 pieces.append(re.escape(word.text) + " ")
                 literal += 1
                 needs.add(word.text)
+    if literal == 0 and not seen:
+        return None  # neither a word of its own nor a slot ("please", "?"): it matches anything
     return Template(form, re.compile("".join(pieces)), literal, frozenset(needs))
 
 
