@@ -33,6 +33,13 @@ class Names:
     folded_names: tuple[str, ...]
     spelt_close: dict[str, bool] = field(default_factory=dict, compare=False)
     """Phrases already looked for among the names, and whether one was spelt close."""
+    kept_with: dict[frozenset[str], frozenset[str]] = field(default_factory=dict, compare=False)
+
+    def kept(self, things: frozenset[str]) -> frozenset[str]:
+        """The names' words and `things`: never typo-corrected (made once per pair)."""
+        if things not in self.kept_with:
+            self.kept_with[things] = things | self.words
+        return self.kept_with[things]
 
 
 @lru_cache(maxsize=4)

@@ -103,7 +103,7 @@ def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) ->
     """How `text` reads against the learned scene `names` and the `things` on the table."""
     thing_words = _thing_words(tuple(things))
     known = name_index(tuple(names))
-    wording = words_of(text, language=language(), keep=thing_words | known.words)
+    wording = words_of(text, language=language(), keep=known.kept(thing_words))
     if not wording.words:
         return Reading(Request("unknown"))
     plain = delexicalised(wording, known, thing_words)

@@ -154,7 +154,7 @@ def words_of(
 ) -> Wording:
     """The plain words of `typed`: each typed word lowered, spelt out, typo-fixed against the
     words of the `language` (never a word in `keep`: names and objects people use)."""
-    kept = set(keep) | language
+    kept = keep if isinstance(keep, frozenset) else frozenset(keep)
     words: list[Word] = []
     for match in _TOKEN.finditer(typed.replace("\u2019", "'")):
         raw = match.group().casefold()
@@ -163,7 +163,7 @@ def words_of(
         for part in spelt.split(" "):
             word = SPELLINGS.get(part, part)
             fixed = word
-            if fix and " " not in spelt and word not in kept:
+            if fix and " " not in spelt and word not in language and word not in kept:
                 fixed = _fixed(word, language)
             words.extend(
                 Word(piece, match.start(), match.end(), match.group(), fixed != word)
