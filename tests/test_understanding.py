@@ -226,8 +226,8 @@ HELD_OUT_CEILING = {
     "test": {"out_of_domain_acted_on": 0.02},
     "test2": {"out_of_domain_acted_on": 0.02},
 }
-"""The figures measured on the held-out corpora (bench/results: test 0.990 / 0.958 / 0.000,
-test2 0.963 / 0.949 / 0.011), less a rounding margin of a few lines: the language may get
+"""The figures measured on the held-out corpora (bench/results: test 0.992 / 0.962 / 0.000,
+test2 0.963 / 0.951 / 0.011), less a rounding margin of a few lines: the language may get
 better, never worse, without this test being moved on purpose."""
 POOLS = {"test": "known_scenes", "test2": "known_scenes2"}
 
