@@ -138,6 +138,17 @@ def test_an_edit_without_an_action_changes_nothing_on_the_table() -> None:
     assert robot.world.frame == before
 
 
+def test_a_refusal_does_not_say_how_its_typos_were_read() -> None:
+    """The note "(I took that as ...)" helps only when the robot then does something."""
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY))
+    refused_turn = robot.handle("waht is the weather like today")
+    assert "not something I can do" in refused_turn.reply
+    assert "I took that as" not in refused_turn.reply
+    assert robot.handle("waht is this").reply.startswith(
+        "(I took that as \u201cwhat is this\u201d.)"
+    )
+
+
 def test_not_understood_names_the_closest_thing_it_can_do() -> None:
     robot = DialogueManager(SceneMemory.open(IN_MEMORY))
     reply = robot.handle("zzkx qwop").reply
