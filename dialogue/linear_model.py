@@ -23,7 +23,7 @@ from typing import TypeGuard
 import numpy as np
 import numpy.typing as npt
 
-from scenechat.dialogue.intent_model import Scores
+from scenechat.dialogue.intent_model import IntentModel, Scores
 from scenechat.dialogue.request import Intent
 
 COST = 1.0
@@ -132,3 +132,15 @@ def trained(
             break
         order = order[::-1]
     return LinearIntentModel(intents, weights, bias)
+
+
+def trained_on(near: IntentModel, *, seed: int = 0) -> LinearIntentModel:
+    """The linear model trained on the neighbours' own vectors and labels."""
+    starts, columns, values, labels = near.training_rows()
+    return trained(
+        SparseRows(starts, columns, values),
+        [int(k) for k in labels],
+        intents=near.intents,
+        features=len(near.columns),
+        seed=seed,
+    )

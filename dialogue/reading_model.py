@@ -216,17 +216,9 @@ def _trained_linear() -> linear_model.LinearIntentModel:
         + [f"{intent}:{text}" for text, intent in _training_pairs()]
     )
     saved = weights_cache.load(key)
-    if saved is not None and linear_model.fits(
-        saved, features=len(near.columns), intents=near.intents
-    ):
+    if linear_model.fits(saved, features=len(near.columns), intents=near.intents):
         return linear_model.LinearIntentModel(near.intents, saved["weights"], saved["bias"])
-    starts, columns, values, labels = near.training_rows()
-    made = linear_model.trained(
-        linear_model.SparseRows(starts, columns, values),
-        [int(k) for k in labels],
-        intents=near.intents,
-        features=len(near.columns),
-    )
+    made = linear_model.trained_on(near)
     weights_cache.save(key, weights=made.weights, bias=made.bias)
     return made
 

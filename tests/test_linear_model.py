@@ -38,14 +38,7 @@ def _trained(
     examples: list[tuple[str, Intent]],
 ) -> tuple[IntentModel, linear_model.LinearIntentModel]:
     near = IntentModel([t for t, _ in examples], [i for _, i in examples])
-    starts, columns, values, labels = near.training_rows()
-    made = linear_model.trained(
-        linear_model.SparseRows(starts, columns, values),
-        [int(k) for k in labels],
-        intents=near.intents,
-        features=len(near.columns),
-    )
-    return near, made
+    return near, linear_model.trained_on(near)
 
 
 def test_every_example_is_on_its_own_side_of_every_margin() -> None:
@@ -98,14 +91,7 @@ def test_separable_intents_are_learned_whatever_the_order(intents: int, seed: in
     names: list[Intent] = ["teach", "quit", "help", "list", "undo"][:intents]  # type: ignore[assignment]
     examples = [(f"w{k}a w{k}b{j} w{k}c", names[k]) for k in range(intents) for j in range(3)]
     near = IntentModel([t for t, _ in examples], [i for _, i in examples])
-    starts, columns, values, labels = near.training_rows()
-    made = linear_model.trained(
-        linear_model.SparseRows(starts, columns, values),
-        [int(k) for k in labels],
-        intents=near.intents,
-        features=len(near.columns),
-        seed=seed,
-    )
+    made = linear_model.trained_on(near, seed=seed)
     for text, intent in examples:
         assert made.scores(*near.read(text)[1:]).best[0] == intent
 
