@@ -12,7 +12,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections import Counter
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -125,10 +125,6 @@ class IntentModel:
         its letters share with examples is no evidence)."""
         return any(word in self._words for word in plain.split(" "))
 
-    def scores(self, plain: str) -> Scores:
-        """Every intent's mean cosine with its nearest examples to `plain`."""
-        return self.read(plain)[0]
-
     def read(self, plain: str) -> tuple[Scores, IntArray, npt.NDArray[np.float32]]:
         """The scores of `plain`, and its unit TF-IDF vector as (columns, values) for the
         linear model trained on the same vectors (features are counted once for both)."""
@@ -218,8 +214,3 @@ def _cosines(
     at = np.arange(ends[-1]) + np.repeat(starts - (ends - lengths), lengths)
     weights = values[at] * np.repeat(unit, lengths)
     return np.bincount(rows[at], weights=weights, minlength=size).astype(np.float64)
-
-
-def trained(pairs: Iterable[tuple[str, Intent]]) -> IntentModel:
-    texts, intents = zip(*pairs, strict=True)
-    return IntentModel(list(texts), list(intents))
