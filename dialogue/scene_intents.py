@@ -172,8 +172,14 @@ def forget(ctx: Context, utterance: str, request: Request) -> Turn:
 
 
 def unknown_name_reply(ctx: Context, name: str) -> str:
-    """ "I don't know a scene called 'X'", with the names it might have meant or knows."""
+    """ "I don't know a scene called 'X'", with the names it might have meant or knows; with
+    no name heard ("how similar is this to"), which scene was meant."""
     known = ctx.memory.names()
+    if not name.strip():
+        if not known:
+            return "Which scene do you mean? I know no scenes yet: say 'this is a NAME'."
+        options = replies.alternatives(replies.cut([repr(n) for n in known], 10, more="another"))
+        return f"Which scene do you mean: {options}?"
     if not known:
         return f"I don't know a scene called {name!r}; I know no scenes yet."
     found = match_name(name, known)
