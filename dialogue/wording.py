@@ -12,6 +12,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 
 _TOKEN = re.compile(r"\d+(?:\.\d+)?(?=[^\W\d_])|[^\W_]+(?:['\u2019.-][^\W_]+)*", re.UNICODE)
 """Words, with a number written against its unit ("10cm") taken as two words."""
@@ -181,14 +182,25 @@ def _fixed(word: str, language: frozenset[str]) -> str:
 
     cutoff = TYPO_SCORE if len(word) > SHORT_WORD else SHORT_TYPO_SCORE
     found = process.extract(
-        word, language, scorer=OSA.normalized_similarity, score_cutoff=cutoff, limit=5
-    )
-    for candidate, _, _ in sorted(found, key=lambda c: (-c[1], not _reordered(word, c[0]))):
-        if len(candidate) < 3:
-            continue  # "cup" is not a slip of "up", nor "one" of "on"
-        if is_slip(word, candidate) or (len(word) > SHORT_WORD and not _other_key(word, candidate)):
-            return str(candidate)
-    return word
+        word, _in_order(language), scorer=OSA.normalized_similarity, score_cutoff=cutoff,
+        limit=None,
+    )  # fmt: skip
+    fits = [(score, str(candidate)) for candidate, score, _ in found if _typo_of(word, candidate)]
+    fits.sort(key=lambda fit: (-fit[0], not _reordered(word, fit[1]), fit[1]))
+    return fits[0][1] if fits else word
+
+
+def _typo_of(word: str, candidate: str) -> bool:
+    if len(candidate) < 3:
+        return False  # "cup" is not a slip of "up", nor "one" of "on"
+    return is_slip(word, candidate) or (len(word) > SHORT_WORD and not _other_key(word, candidate))
+
+
+@lru_cache(maxsize=4)
+def _in_order(language: frozenset[str]) -> tuple[str, ...]:
+    """The language's words in one order: which of two equally close words a typo is read
+    as must not depend on how a set happened to be laid out in this process."""
+    return tuple(sorted(language))
 
 
 _KEY_ROWS = ("qwertyuiop", "asdfghjkl", "zxcvbnm")
