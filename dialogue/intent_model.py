@@ -27,6 +27,9 @@ CHAR_GRAMS = (3, 4)
 COMMON_SHARE = 0.2
 """Features in more than this share of the examples (" th", "the") tell intents apart too
 little to be worth their long postings: they are left out."""
+NEIGHBOUR_SHARE = 0.1
+"""Features in more than this share of the examples are left out of the nearest-neighbour
+search (the linear model still weighs them): their postings are most of its time."""
 WORD_WEIGHT = 1.5
 """Whole words and word pairs count more than the character grams that spell them."""
 
@@ -111,6 +114,7 @@ class IntentModel:
             (v for _, values in postings.values() for v in values), dtype=np.float64
         )
         """The examples' unit vectors by column: the rows that have each feature, and its value."""
+        self._searched = np.diff(self._column_starts) <= NEIGHBOUR_SHARE * total
         self._once = np.array([_weight(f, 1) * self._idf[f] for f in postings])
         """A feature's weight when it occurs once, as it nearly always does in an utterance."""
         self._words = frozenset(f[2:] for f in frequency if f.startswith("w:"))
@@ -129,7 +133,8 @@ class IntentModel:
         """The scores of `plain`, and its unit TF-IDF vector as (columns, values) for the
         linear model trained on the same vectors (features are counted once for both)."""
         columns, unit = self._vector(features(plain))
-        similarity = self._similarities(columns, unit)
+        searched = self._searched[columns]
+        similarity = self._similarities(columns[searched], unit[searched])
         best = np.maximum.reduceat(similarity, self._starts)
         at_best = similarity >= best[self._label]
         rest = np.where(at_best, -1.0, similarity)
@@ -168,7 +173,10 @@ class IntentModel:
         intent's examples only (a second look at an utterance costs a tenth of the first)."""
         columns, unit = self._vector(features(plain))
         column_starts, rows, values, size = self._part(self._intents.index(intent))
-        similarity = _cosines(column_starts, rows, values, columns, unit, size=size)
+        searched = self._searched[columns]
+        similarity = _cosines(
+            column_starts, rows, values, columns[searched], unit[searched], size=size
+        )
         best = float(similarity.max())
         nearest = similarity >= best
         rest = float(similarity[~nearest].max(initial=0.0))

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import threading
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cache, lru_cache
 
@@ -27,13 +28,22 @@ SCENE, THING, NUMBER = "xscene", "xthing", "xnumber"
 
 @dataclass(frozen=True, slots=True)
 class Names:
-    by_first: dict[str, tuple[tuple[str, ...], ...]]
+    by_first: dict[str, tuple[tuple[int, frozenset[tuple[str, ...]]], ...]]
+    """By first word: the lengths of the names it starts, longest first, each with the names
+    of that length (a lookup per length, however many names share the word)."""
     words: frozenset[str]
     folded: dict[str, str]
     folded_names: tuple[str, ...]
     spelt_close: dict[str, bool] = field(default_factory=dict, compare=False)
     """Phrases already looked for among the names, and whether one was spelt close."""
     kept_with: dict[frozenset[str], frozenset[str]] = field(default_factory=dict, compare=False)
+
+    def longest_at(self, words: Sequence[str], start: int) -> int:
+        """How many words the longest learned name starting at `words[start]` has (0: none)."""
+        for length, names in self.by_first.get(words[start], ()):
+            if tuple(words[start : start + length]) in names:
+                return length
+        return 0
 
     def kept(self, things: frozenset[str]) -> frozenset[str]:
         """The names' words and `things`: never typo-corrected (made once per pair)."""
@@ -45,17 +55,25 @@ class Names:
 @lru_cache(maxsize=4)
 def name_index(names: tuple[str, ...]) -> Names:
     """Learned names as word sequences, by their first word, longest first."""
-    index: dict[str, list[tuple[str, ...]]] = {}
+    index: dict[str, dict[int, set[tuple[str, ...]]]] = {}
+    name_words: set[str] = set()
     for name in names:
         words = tuple(w.text for w in words_of(name, language=frozenset(), fix=False).words)
         if words:
-            index.setdefault(words[0], []).append(words)
+            index.setdefault(words[0], {}).setdefault(len(words), set()).add(words)
+            name_words.update(words)
     return Names(
-        {k: tuple(sorted(v, key=len, reverse=True)) for k, v in index.items()},
-        frozenset(w for seqs in index.values() for seq in seqs for w in seq),
+        {first: _longest_first(by_length) for first, by_length in index.items()},
+        frozenset(name_words),
         {name.casefold(): name for name in names},
         tuple(name.casefold() for name in names),
     )
+
+
+def _longest_first(
+    by_length: dict[int, set[tuple[str, ...]]],
+) -> tuple[tuple[int, frozenset[tuple[str, ...]]], ...]:
+    return tuple((n, frozenset(seqs)) for n, seqs in sorted(by_length.items(), reverse=True))
 
 
 def delexicalised(
@@ -75,13 +93,10 @@ def delexicalised(
             while i in names_at:
                 i += 1
             continue
-        match = next(
-            (s for s in known.by_first.get(words[i], ()) if tuple(words[i : i + len(s)]) == s),
-            None,
-        )
-        if match is not None:
+        length = known.longest_at(words, i)
+        if length:
             out.append(SCENE)
-            i += len(match)
+            i += length
             continue
         word = words[i]
         thing = word in things and word not in NOT_THINGS
@@ -175,7 +190,7 @@ def _built_model() -> IntentModel:
     return IntentModel([t for t, _ in pairs], [i for _, i in pairs])
 
 
-LINEAR_WEIGHT = 0.3
+LINEAR_WEIGHT = 0.4
 """How much the linear model's decision value adds to the neighbours' cosine."""
 
 
