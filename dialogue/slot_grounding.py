@@ -1,9 +1,14 @@
 """Slots resolved against what exists: the learned scene names and the things on a table.
 
-A template cuts a slot by the words around it; what the words name is decided here. A name
-phrase that ends in a learned name is that name, two names said side by side are cut after the
-learned one, and an object phrase with no word for anything a table holds ("Rome") is not
-about the table at all.
+A template cuts a slot by the words around it; what the words name is decided here:
+- a name phrase that ends in, holds or is part of a learned name the person said is that name;
+  two names said side by side are cut after the learned one;
+- a question about learned scenes that no template read takes the learned names it says, in
+  order ("I wonder how close this is to the library");
+- "the table" or "the current layout" compared with a scene is the table in front of the robot;
+- words saying how a scene is named ("saved as", "known as") are not its name;
+- an object phrase is cut to the words that name things ("could you shift the plate" ->
+  "plate"), and one with no word for anything a table holds ("Rome") is not about the table.
 """
 
 from __future__ import annotations
@@ -11,11 +16,34 @@ from __future__ import annotations
 import re
 from collections.abc import Collection
 from dataclasses import replace
+from typing import Any
 
+from scenechat.dialogue.language import Form, forms
 from scenechat.dialogue.reading_model import Names
 from scenechat.dialogue.request import Intent
 from scenechat.dialogue.slot_reading import ARTICLES, DEMONSTRATIVES, SlotReading
 from scenechat.dialogue.wording import Wording, is_slip
+
+
+def grounded(
+    slot_readings: dict[str, SlotReading],
+    wording: Wording,
+    known: Names,
+    *,
+    things: frozenset[str],
+    language: frozenset[str],
+    about: Collection[Intent],
+    likely: Collection[Intent],
+) -> dict[str, SlotReading]:
+    """The templates' readings with their slots resolved against what exists, every step
+    below in turn; `about` are the intents about learned scenes, `likely` those to read."""
+    readings = ending_in_names(slot_readings, known, about=about)
+    readings = renamed_apart(readings, wording, known)
+    readings = objects_cut_to_things(readings, things=things)
+    readings = this_table_compared(readings, known)
+    readings = after_lead_ins(readings, known, language=language)
+    readings = snapped_to_names(readings, wording, known, about=about)
+    return with_names_said(readings, wording, known, intents=likely)
 
 
 def ending_in_names(
@@ -61,6 +89,214 @@ def renamed_apart(
             slots = {**reading.slots, "name": " ".join(typed[:k]), "new_name": new}
             return {**slot_readings, "rename": replace(reading, slots=slots)}
     return slot_readings
+
+
+FOUND_NAME_FIT = 0.0
+"""How well a reading from learned names alone fits: less than any template that matched."""
+NAMES_SAID_FORMS: dict[Intent, tuple[str, str]] = {
+    "similarity": ("similarity_current", "similarity_pair"),
+    "explain": ("explain_why", "explain_why"),
+    "forget": ("forget", ""),
+}
+"""Intents whose slots are learned names, and the form a reading of one and of two is."""
+
+
+def snapped_to_names(
+    slot_readings: dict[str, SlotReading],
+    wording: Wording,
+    known: Names,
+    *,
+    about: Collection[Intent],
+) -> dict[str, SlotReading]:
+    """Readings about learned scenes whose name phrase is not a learned name but holds one the
+    utterance says, or is part of one, with that name: a template cut "tea room basically the"
+    or "desk" (of "zen desk rename to calm desk") where the person said a learned name."""
+    said_names = [wording.span(first, last) for first, last in _learned_spans(wording, known)]
+    if not said_names:
+        return slot_readings
+    mended = dict(slot_readings)
+    for intent, reading in slot_readings.items():
+        if intent not in about:
+            continue
+        slots = dict(reading.slots)
+        for slot in ("name", "other"):
+            said = str(slots.get(slot, ""))
+            if said and said.casefold() not in known.folded:
+                snapped = _snapped(said, said_names)
+                slots[slot] = snapped if snapped is not None else said
+        if slots != reading.slots and slots.get("name") != slots.get("other"):
+            mended[intent] = replace(reading, slots=slots)
+    return mended
+
+
+def _snapped(said: str, said_names: list[str]) -> str | None:
+    """The learned name said inside the phrase (the longest), or the one learned name that
+    holds the whole phrase."""
+    phrase = f" {' '.join(said.casefold().split())} "
+    inside = [n for n in said_names if f" {n.casefold()} " in phrase]
+    if inside:
+        return max(inside, key=len)
+    holding = [n for n in said_names if phrase in f" {n.casefold()} "]
+    return holding[0] if len(holding) == 1 else None
+
+
+THIS_TABLE = frozenset(
+    {"table", "current", "present", "this", "it", "here", "now", "layout", "arrangement",
+     "setup", "set", "up", "scene", "configuration", "one", "what", "you", "see", "are",
+     "seeing", "looking", "at", "in", "front", "of", "the", "whole", "thing", "desk"}
+)  # fmt: skip
+"""Words that, all together, say the table in front of the robot ("the current layout")."""
+
+
+def this_table_compared(
+    slot_readings: dict[str, SlotReading], known: Names
+) -> dict[str, SlotReading]:
+    """A comparison of two scenes one of which is the table in front of the robot ("how close
+    is the table to the library"): the current table compared with the other."""
+    reading = slot_readings.get("similarity")
+    if reading is None or "other" not in reading.slots:
+        return slot_readings
+    name, other = str(reading.slots["name"]), str(reading.slots["other"])
+    for here, scene in ((name, other), (other, name)):
+        words = set(here.casefold().split())
+        if here.casefold() not in known.folded and words <= THIS_TABLE:
+            slots = {k: v for k, v in reading.slots.items() if k != "other"} | {"name": scene}
+            return {**slot_readings, "similarity": replace(reading, slots=slots)}
+    return slot_readings
+
+
+OBJECT_PHRASES = ("object", "landmark")
+
+
+def objects_cut_to_things(
+    slot_readings: dict[str, SlotReading], *, things: frozenset[str]
+) -> dict[str, SlotReading]:
+    """Object phrases cut to the words that name a thing: not "you shift the plate" but
+    "plate", not "c2 back" or "notebook been put" but "c2" and "notebook". A phrase that goes
+    on to another thing ("book left of the cup") is whole; one that names none is left."""
+    mended = dict(slot_readings)
+    for intent, reading in slot_readings.items():
+        slots = dict(reading.slots)
+        for slot in OBJECT_PHRASES:
+            said = slots.get(slot)
+            if isinstance(said, str):
+                slots[slot] = _cut_to_things(said, things)
+        if slots != reading.slots:
+            mended[intent] = replace(reading, slots=slots)
+    return mended
+
+
+def _names_thing(word: str, things: frozenset[str]) -> bool:
+    return word in things or word in STAND_INS or _OBJECT_ID.fullmatch(word) is not None
+
+
+def _cut_to_things(said: str, things: frozenset[str]) -> str:
+    words = said.split(" ")
+    folded = [w.casefold().strip(".,!?") for w in words]
+    marks = [
+        k for k, w in enumerate(folded) if _names_thing(w, things) and w not in ARTICLES
+    ]  # "a" is an article before it is object A
+    if not marks:
+        return said
+    first = 0
+    for k in range(1, marks[0]):
+        if folded[k] in ARTICLES | DEMONSTRATIVES:
+            first = k + 1  # "i'd like a bowl": what comes after the last article before it
+    return " ".join(words[first : marks[-1] + 1]) or said
+
+
+LEAD_INS = frozenset({"as", "called", "named"})
+"""Words after which a name starts: "this should be known as cup parade", "saved as X"."""
+NAMED_SLOTS = ("name", "other", "new_name")
+
+
+def after_lead_ins(
+    slot_readings: dict[str, SlotReading], known: Names, *, language: frozenset[str]
+) -> dict[str, SlotReading]:
+    """Names that begin with words of the language up to "as" ("known as cup parade",
+    "it as maths homework"), without them: those words say how it is named, not the name."""
+    mended = dict(slot_readings)
+    for intent, reading in slot_readings.items():
+        slots = dict(reading.slots)
+        for slot in NAMED_SLOTS:
+            said = str(slots.get(slot, ""))
+            if said and said.casefold() not in known.folded:
+                slots[slot] = _after_lead_in(said, language)
+        if slots != reading.slots:
+            mended[intent] = replace(reading, slots=slots)
+    return mended
+
+
+def _after_lead_in(said: str, language: frozenset[str]) -> str:
+    words = said.split(" ")
+    folded = [clean_name(w).casefold() for w in words]
+    for k in range(min(len(words) - 1, MAX_LEAD_IN), 0, -1):
+        if folded[k - 1] in LEAD_INS and all(w in language for w in folded[:k]):
+            rest = clean_name(" ".join(words[k:]))
+            while len(rest.split(" ")) > 1 and rest.split(" ")[0].casefold() in ARTICLES:
+                rest = rest.split(" ", 1)[1]
+            return rest
+    return said
+
+
+MAX_LEAD_IN = 4
+
+
+def with_names_said(
+    slot_readings: dict[str, SlotReading],
+    wording: Wording,
+    known: Names,
+    *,
+    intents: Collection[Intent],
+) -> dict[str, SlotReading]:
+    """For likely intents about learned scenes that no template could read, the learned names
+    the utterance says, in order: "I wonder how close this is to the library" compares with
+    the library however the question was put. A name is a name only as a whole learned name."""
+    wanted = [i for i in intents if i in NAMES_SAID_FORMS and i not in slot_readings]
+    if not wanted:
+        return slot_readings
+    spans = _learned_spans(wording, known)
+    if not spans or len(spans) > 2:
+        return slot_readings
+    mended = dict(slot_readings)
+    for intent in wanted:
+        form = _form(NAMES_SAID_FORMS[intent][len(spans) - 1])
+        if form is None:
+            continue
+        said = [clean_name(wording.span(first, last)) for first, last in spans]
+        slots = dict(zip(("name", "other"), said, strict=False))
+        inside = frozenset(k for first, last in spans for k in range(first, last + 1))
+        mended[intent] = SlotReading(form, {**form.fixed, **slots}, 0, FOUND_NAME_FIT, inside)
+    return mended
+
+
+def _learned_spans(wording: Wording, known: Names) -> list[tuple[int, int]]:
+    """Where whole learned names stand in the utterance (first and last word), longest first
+    at each place, not overlapping (the last utterance's are kept: two steps ask)."""
+    if _LAST_SPANS[0] is not wording or _LAST_SPANS[1] is not known:
+        _LAST_SPANS[:] = [wording, known, _spans(wording, known)]
+    spans: list[tuple[int, int]] = _LAST_SPANS[2]
+    return spans
+
+
+_LAST_SPANS: list[Any] = [None, None, []]
+
+
+def _spans(wording: Wording, known: Names) -> list[tuple[int, int]]:
+    words = [w.text for w in wording.words]
+    spans, i = [], 0
+    while i < len(words):
+        length = known.longest_at(words, i)
+        if not length:
+            i += 1
+            continue
+        spans.append((i, i + length - 1))
+        i += length
+    return spans
+
+
+def _form(form_id: str) -> Form | None:
+    return next((f for f in forms() if f.id == form_id), None)
 
 
 def _known_ending(said: str, known: Names) -> str | None:

@@ -31,6 +31,16 @@ EDGE_FILLERS = frozenset(
 )
 """Words that are never the first or last word of a name or an object phrase."""
 OBJECT_SLOTS = frozenset({"object", "landmark"})
+TAIL = "tail"
+TAIL_INTENTS = frozenset({"edit"})
+MAX_TAIL_WORDS = 3
+TAIL_COST = 0.5
+"""An edit may end in a few words its template does not have ("move C right again", "shift
+C2 back a little bit"); each costs the template this much of its fit."""
+LEAST_FIT = -1.5
+"""A template reading whose free slots swallowed this many more words of the language than
+the template has of its own ("how similar is this to" read as a scene "similar is this
+to") is no reading."""
 SWALLOWED_COST = 0.75
 """What a word of the language inside a name or object phrase costs a template's fit."""
 LEADING_WORDS = frozenset(
@@ -107,6 +117,10 @@ TRAILING_PHRASES = (
     ("end", "up"),
     ("go",),
     ("on", "the", "table"),
+    ("too",),
+    ("lol",),
+    ("right", "there"),
+    ("as", "well"),
 )
 
 
@@ -154,6 +168,7 @@ def _template(form: Form, marked: str) -> Template | None:
     literal = 0
     needs: set[str] = set()
     seen: set[str] = set()
+    ends_free = False
     for chunk in re.split(r"(\[[^\]]+\]\([a-z_]+\))", marked):
         slot = re.fullmatch(r"\[[^\]]+\]\((?P<slot>[a-z_]+)\)", chunk)
         if slot is not None:
@@ -166,6 +181,7 @@ def _template(form: Form, marked: str) -> Template | None:
             if not strict and name in FREE_SLOTS and pieces[-1] != _ANY_ARTICLE:
                 guard = _ANY_ARTICLE  # "call the study corner ...": never part of the name
             pieces.append(rf"{guard}(?P<{name}>{body}) ")
+            ends_free = name in FREE_SLOTS
             continue
         for word in words_of(chunk, language=frozenset(), fix=False).words:
             if (
@@ -178,8 +194,11 @@ def _template(form: Form, marked: str) -> Template | None:
                 pieces.append(re.escape(word.text) + " ")
                 literal += 1
                 needs.add(word.text)
+                ends_free = False
     if literal == 0 and not seen:
         return None  # neither a word of its own nor a slot ("please", "?"): it matches anything
+    if form.intent in TAIL_INTENTS and not ends_free:
+        pieces.append(rf"(?P<{TAIL}>(?:\S+ ){{1,{MAX_TAIL_WORDS}}})?")
     return Template(form, re.compile("".join(pieces)), literal, frozenset(needs))
 
 
@@ -302,6 +321,9 @@ def _best_reading(
             for word in (groups[name] or "").split()
         )  # an object word in an object phrase is where it belongs
         fit = template.literal_words - SWALLOWED_COST * swallowed
+        fit -= TAIL_COST * len((groups.get(TAIL) or "").split())
+        if fit < LEAST_FIT:
+            continue
         if best is None or fit > best.fit:
             fixed = template.form.fixed
             best = SlotReading(
@@ -319,7 +341,7 @@ def _slots(
 ) -> dict[str, Any] | None:
     slots: dict[str, Any] = {}
     for name, value in match.groupdict().items():
-        if value is None:
+        if value is None or name == TAIL:
             continue
         if name in FREE_SLOTS:
             first = starts.index(match.start(name))

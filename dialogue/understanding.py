@@ -35,12 +35,7 @@ from scenechat.dialogue.reading_model import (
     name_index,
 )
 from scenechat.dialogue.request import Intent, Request
-from scenechat.dialogue.slot_grounding import (
-    clean_name,
-    ending_in_names,
-    names_a_thing,
-    renamed_apart,
-)
+from scenechat.dialogue.slot_grounding import clean_name, grounded, names_a_thing
 from scenechat.dialogue.slot_reading import SlotReading, read_slots
 from scenechat.dialogue.wording import Wording, words_of
 
@@ -55,6 +50,9 @@ UNKNOWN_BELOW = 0.22
 """A best intent score under this (cosine with its nearest examples) understands nothing."""
 NOTHING_BELOW = 0.15
 """A best reading less sure than this is no reading: "I did not understand; did you mean"."""
+SWAP_ABOVE = 0.15
+"""An incomplete best reading gives way to a complete runner-up at least this sure; a surer
+best ("move C down a little bit": an edit whose slots no template found) asks instead."""
 TEMPLATE_BONUS = 0.2
 TEMPERATURE = 0.07
 MEMORY_CHANGING: frozenset[Intent] = frozenset({"teach", "forget", "rename", "undo"})
@@ -111,10 +109,15 @@ def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) ->
         return Reading(Request("unknown"))
     scores = intent_scores(plain)
     likely = [intent for intent, _ in scores.ranked[:4]]
-    slot_readings = ending_in_names(
-        read_slots(wording, likely, language=language()), known, about=ABOUT_LEARNED
+    slot_readings = grounded(
+        read_slots(wording, likely, language=language()),
+        wording,
+        known,
+        things=thing_words,
+        language=language(),
+        about=ABOUT_LEARNED,
+        likely=likely,
     )
-    slot_readings = renamed_apart(slot_readings, wording, known)
     scores = _with_names_placed(scores, slot_readings, wording, known, thing_words)
     ranked = _ranked(scores, slot_readings, names=known, things=thing_words)
     best = _request(ranked[0], slot_readings, wording)
@@ -128,7 +131,7 @@ def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) ->
         second.intent in ("unknown", "out_of_domain") or not complete(second)
     ):
         second = None  # only a reading that could be carried out is worth offering
-    if second is not None and not complete(best):
+    if second is not None and not complete(best) and second.confidence >= SWAP_ABOVE:
         best, second = second, None  # "this is a cup beside the books": the one that can be done
     return Reading(best, second)
 

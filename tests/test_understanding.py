@@ -3,7 +3,10 @@ questions when unsure, and held-out accuracy that does not fall."""
 
 from __future__ import annotations
 
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -15,7 +18,7 @@ from scenechat.dialogue import DialogueManager
 from scenechat.dialogue.language import completions, forms, help_text, readme_table
 from scenechat.dialogue.manager import HANDLERS
 from scenechat.dialogue.request import INTENTS, Request
-from scenechat.dialogue.slot_grounding import names_a_thing
+from scenechat.dialogue.slot_grounding import _after_lead_in, _cut_to_things, names_a_thing
 from scenechat.dialogue.understanding import CONFIRM_BELOW, read, refused
 from scenechat.grounding import demo_frame
 from scenechat.memory import IN_MEMORY, SceneMemory
@@ -94,6 +97,21 @@ def test_every_intent_has_examples_and_every_example_reads_as_its_own_intent() -
         ("teach me some french", "out_of_domain", {}),  # no scene is named "me some french"
         ("where is the stapler?", "locate", {"object": "stapler"}),  # a thing on a table
         ("where did the red mug end up", "locate", {"object": "red mug"}),
+        # learned names found however the question was put, in the order said
+        ("so how much does the breakfast table have in common with the tea corner, roughly",
+         "similarity", {"name": "breakfast table", "other": "tea corner"}),
+        ("the tea corner was a mistake, please get rid of it", "forget", {"name": "tea corner"}),
+        ("why did you go with library", "explain", {"name": "library"}),
+        # the table in front of the robot is not a second scene
+        ("how close is the table to the library", "similarity", {"name": "library"}),
+        ("is the current layout anything like the study corner", "similarity",
+         {"name": "study corner"}),
+        ("this should be saved as sewing nook", "teach", {"name": "sewing nook"}),
+        # an edit may end in words its template does not have
+        ("move C right again", "edit", {"action": "move", "object": "C", "direction": "right"}),
+        ("take C off again", "edit", {"action": "remove", "object": "C"}),
+        ("nudge the mug back a little bit", "edit", {"action": "move", "object": "mug",
+                                                     "direction": "back"}),
     ],
 )  # fmt: skip
 def test_slots_come_through_intact(said: str, intent: str, slots: dict[str, object]) -> None:
@@ -127,6 +145,27 @@ def test_a_phrase_names_a_thing_by_kind_id_misspelling_or_stand_in(
     assert names_a_thing(phrase.casefold(), things=things) is names_one
 
 
+@pytest.mark.parametrize(
+    ("phrase", "cut"),
+    [("you shift the plate", "plate"), ("c2 back", "c2"), ("notebook been put", "notebook"),
+     ("i'd like a bowl", "bowl"), ("book left of the cup", "book left of the cup"),
+     ("red one", "red one"), ("Rome", "Rome")],
+)  # fmt: skip
+def test_an_object_phrase_is_cut_to_the_words_that_name_things(phrase: str, cut: str) -> None:
+    things = frozenset({"plate", "notebook", "bowl", "book", "cup"})
+    assert _cut_to_things(phrase, things) == cut
+
+
+@pytest.mark.parametrize(
+    ("name", "plain"),
+    [("known as cup parade", "cup parade"), ("it as a maths corner", "maths corner"),
+     ("tea as usual", "tea as usual"), ("as", "as")],
+)  # fmt: skip
+def test_words_saying_how_a_scene_is_named_are_not_its_name(name: str, plain: str) -> None:
+    """ "known" and "it" are words of the language, "tea" is not: "tea as usual" is a name."""
+    assert _after_lead_in(name, frozenset({"known", "it", "as"})) == plain
+
+
 def test_an_edit_without_an_action_changes_nothing_on_the_table() -> None:
     """Reading "the book" as an edit with no action used to show scene S1 (the default)."""
     robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
@@ -136,6 +175,27 @@ def test_an_edit_without_an_action_changes_nothing_on_the_table() -> None:
     assert "What should I do on the table?" in turn.reply
     turn = robot.handle("the book")
     assert robot.world.frame == before
+
+
+def test_a_clear_request_whose_slots_were_not_found_asks_rather_than_does_another_thing() -> None:
+    """ "slide c back a bit" is plainly a table edit even with no template for it: the robot
+    asks what to do on the table, never reads it as a barely likely undo or goodbye."""
+    for said in ("slide c back a bit", "show me example 2"):
+        reading = read(said, names=SCENES, things=THINGS)
+        assert reading.request.intent == "edit", said
+        assert not refused(reading)
+
+
+@pytest.mark.parametrize("said", ["how similar is this to", "forget the"])
+def test_a_scene_request_naming_no_scene_asks_which_one(said: str) -> None:
+    """No name heard is not a scene called "similar is this to": the robot lists what it
+    knows for the person to pick from."""
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
+    robot.handle("this is a reading desk")
+    robot.handle("this is a tea corner")
+    reply = robot.handle(said).reply
+    assert reply == "Which scene do you mean: 'reading desk' or 'tea corner'?"
+    assert robot.memory.names() == ("reading desk", "tea corner")
 
 
 def test_a_refusal_does_not_say_how_its_typos_were_read() -> None:
@@ -251,3 +311,29 @@ def test_held_out_accuracy_does_not_fall(held_out: str) -> None:
         assert figures[key] >= floor, (key, figures[key])
     for key, ceiling in HELD_OUT_CEILING[held_out].items():
         assert figures[key] <= ceiling, (key, figures[key])
+
+
+_READ_LINES = """
+import json
+from scenechat.dialogue.understanding import read
+lines = ["happy new year", "wehre is teh cup", "thsi is a reading nook", "forgt the cafe"]
+requests = [read(t, names=["cafe"]).request for t in lines]
+print(json.dumps([(r.intent, r.slots()) for r in requests]))
+"""
+
+
+def test_a_reading_does_not_depend_on_the_process_hash_seed() -> None:
+    """Typos read as one of two equally close words ("year": "yea" or "hear") used to depend
+    on how a set was laid out, so the same line could be read two ways on two runs."""
+    outputs = {
+        subprocess.run(
+            [sys.executable, "-c", _READ_LINES],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=120,
+            env={**os.environ, "PYTHONHASHSEED": seed},
+        ).stdout
+        for seed in ("0", "1", "3", "7")
+    }
+    assert len(outputs) == 1, outputs
