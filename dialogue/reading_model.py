@@ -255,6 +255,7 @@ def language() -> frozenset[str]:
     words = {w for w, n in counts.items() if n >= 2 and not _slip_of_a_commoner(w, counts)}
     vocabulary = " ".join([*(p for p, _ in RELATION_PHRASES), *DIRECTIONS, *NUMBERS])
     words.update(vocabulary.split())
+    words -= things()  # "nook" is no typo of "book": a misspelt thing is found on the table
     return frozenset(w for w in words if w.isalpha() and w not in (SCENE, THING)) | ARTICLES
 
 

@@ -317,9 +317,10 @@ def _best_reading(
             word in language
             and word not in ARTICLES
             and not (name in OBJECT_SLOTS and word in objects)
-            for name in FREE_SLOTS & groups.keys()
-            for word in (groups[name] or "").split()
-        )  # an object word in an object phrase is where it belongs
+            for name in FREE_SLOTS & slots.keys()
+            for word in str(slots[name]).casefold().split()
+        )  # what the slot kept, not what its clause's comma cut off; an object word in an
+        # object phrase is where it belongs
         fit = template.literal_words - SWALLOWED_COST * swallowed
         fit -= TAIL_COST * len((groups.get(TAIL) or "").split())
         if fit < LEAST_FIT:
