@@ -1,12 +1,8 @@
 """Slots resolved against what exists: the learned scene names and the things on a table.
 
-A template cuts a slot by the words around it; what the words name is decided here:
-- a name phrase that ends in, holds or is part of a learned name the person said is that name;
-  two names said side by side are cut after the learned one;
-- a question about learned scenes that no template read takes the learned names it says, in
-  order ("I wonder how close this is to the library");
+A template cuts a slot by the words around it; what the words name is decided here, step by
+step (`grounded`): the learned names first (name_grounding.py), then
 - "the table" or "the current layout" compared with a scene is the table in front of the robot;
-- words saying how a scene is named ("saved as", "known as") are not its name;
 - an object phrase is cut to the words that name things ("could you shift the plate" ->
   "plate"), and one with no word for anything a table holds ("Rome") is not about the table.
 """
@@ -16,9 +12,15 @@ from __future__ import annotations
 import re
 from collections.abc import Collection
 from dataclasses import replace
-from typing import Any
 
-from scenechat.dialogue.language import Form, forms
+from scenechat.dialogue.name_grounding import (
+    after_lead_ins,
+    ending_in_names,
+    renamed_after_name,
+    renamed_apart,
+    snapped_to_names,
+    with_names_said,
+)
 from scenechat.dialogue.reading_model import Names
 from scenechat.dialogue.request import Intent
 from scenechat.dialogue.slot_reading import ARTICLES, DEMONSTRATIVES, SlotReading
@@ -39,105 +41,12 @@ def grounded(
     below in turn; `about` are the intents about learned scenes, `likely` those to read."""
     readings = ending_in_names(slot_readings, known, about=about)
     readings = renamed_apart(readings, wording, known)
-    readings = objects_cut_to_things(readings, things=things)
+    readings = objects_cut_to_things(readings, things=things, language=language)
     readings = this_table_compared(readings, known)
     readings = after_lead_ins(readings, known, language=language)
     readings = snapped_to_names(readings, wording, known, about=about)
-    return with_names_said(readings, wording, known, intents=likely)
-
-
-def ending_in_names(
-    slot_readings: dict[str, SlotReading], known: Names, *, about: Collection[Intent]
-) -> dict[str, SlotReading]:
-    """Readings about learned scenes whose name phrase is not a learned name but ends in one,
-    with that name: in "is this anything like a breakfast table" the template of "is this a
-    [breakfast table](name)" took "anything like a breakfast table" for the name."""
-    mended = dict(slot_readings)
-    for intent, reading in slot_readings.items():
-        if intent not in about:
-            continue
-        slots = dict(reading.slots)
-        for slot in ("name", "other"):
-            said = str(slots.get(slot, "")).casefold()
-            if said and said not in known.folded and (name := _known_ending(said, known)):
-                slots[slot] = " ".join(str(slots[slot]).split()[-len(name.split()) :])
-        if slots != reading.slots:
-            mended[intent] = replace(reading, slots=slots)
-    return mended
-
-
-def renamed_apart(
-    slot_readings: dict[str, SlotReading], wording: Wording, known: Names
-) -> dict[str, SlotReading]:
-    """A rename whose two names were said side by side ("call the tea corner tea nook"), cut
-    after the longest learned name they begin with rather than after the first word."""
-    reading = slot_readings.get("rename")
-    if reading is None or "name" not in reading.slots or "new_name" not in reading.slots:
-        return slot_readings
-    name, new_name = str(reading.slots["name"]), str(reading.slots["new_name"])
-    side_by_side = f"{name} {new_name}".casefold()
-    if name.casefold() in known.folded or side_by_side not in wording.typed.casefold():
-        return slot_readings
-    words = side_by_side.split(" ")
-    typed = f"{name} {new_name}".split(" ")
-    for k in range(len(words) - 1, 0, -1):
-        if " ".join(words[:k]) in known.folded:
-            rest = clean_name(" ".join(typed[k:]).lstrip("-=>: ")).split(" ")
-            while len(rest) > 1 and rest[0].casefold() in ARTICLES | DEMONSTRATIVES:
-                rest = rest[1:]  # "call the tea corner the tea nook": not "the tea nook"
-            new = " ".join(rest)
-            slots = {**reading.slots, "name": " ".join(typed[:k]), "new_name": new}
-            return {**slot_readings, "rename": replace(reading, slots=slots)}
-    return slot_readings
-
-
-FOUND_NAME_FIT = 0.0
-"""How well a reading from learned names alone fits: less than any template that matched."""
-NAMES_SAID_FORMS: dict[Intent, tuple[str, str]] = {
-    "similarity": ("similarity_current", "similarity_pair"),
-    "explain": ("explain_why", "explain_why"),
-    "forget": ("forget", ""),
-}
-"""Intents whose slots are learned names, and the form a reading of one and of two is."""
-
-
-def snapped_to_names(
-    slot_readings: dict[str, SlotReading],
-    wording: Wording,
-    known: Names,
-    *,
-    about: Collection[Intent],
-) -> dict[str, SlotReading]:
-    """Readings about learned scenes whose name phrase is not a learned name but holds one the
-    utterance says, or is part of one, with that name: a template cut "tea room basically the"
-    or "desk" (of "zen desk rename to calm desk") where the person said a learned name."""
-    said_names = [wording.span(first, last) for first, last in _learned_spans(wording, known)]
-    if not said_names:
-        return slot_readings
-    mended = dict(slot_readings)
-    for intent, reading in slot_readings.items():
-        if intent not in about:
-            continue
-        slots = dict(reading.slots)
-        for slot in ("name", "other"):
-            said = str(slots.get(slot, ""))
-            if said and said.casefold() not in known.folded:
-                snapped = _snapped(said, said_names)
-                slots[slot] = snapped if snapped is not None else said
-        if slots != reading.slots and slots.get("name") != slots.get("other"):
-            mended[intent] = replace(reading, slots=slots)
-    return mended
-
-
-def _snapped(said: str, said_names: list[str]) -> str | None:
-    """The learned name said inside the phrase (the longest), or the one learned name that
-    holds the whole phrase."""
-    phrase = f" {' '.join(said.casefold().split())} "
-    inside = [n for n in said_names if f" {n.casefold()} " in phrase]
-    if inside:
-        return max(inside, key=len)
-    holding = [n for n in said_names if phrase in f" {n.casefold()} "]
-    return holding[0] if len(holding) == 1 else None
+    readings = with_names_said(readings, wording, known, intents=likely)
+    return renamed_after_name(readings, wording, known, intents=likely)
 
 
 THIS_TABLE = frozenset(
@@ -169,18 +78,20 @@ OBJECT_PHRASES = ("object", "landmark")
 
 
 def objects_cut_to_things(
-    slot_readings: dict[str, SlotReading], *, things: frozenset[str]
+    slot_readings: dict[str, SlotReading], *, things: frozenset[str], language: frozenset[str]
 ) -> dict[str, SlotReading]:
     """Object phrases cut to the words that name a thing: not "you shift the plate" but
-    "plate", not "c2 back" or "notebook been put" but "c2" and "notebook". A phrase that goes
-    on to another thing ("book left of the cup") is whole; one that names none is left."""
+    "plate", not "c2 back" or "notebook been put" but "c2" and "notebook". Only words of the
+    language are cut after the thing: "book nook" is something else than a book. A phrase
+    that goes on to another thing ("book left of the cup") is whole; one that names none is
+    left."""
     mended = dict(slot_readings)
     for intent, reading in slot_readings.items():
         slots = dict(reading.slots)
         for slot in OBJECT_PHRASES:
             said = slots.get(slot)
             if isinstance(said, str):
-                slots[slot] = _cut_to_things(said, things)
+                slots[slot] = _cut_to_things(said, things, language)
         if slots != reading.slots:
             mended[intent] = replace(reading, slots=slots)
     return mended
@@ -190,7 +101,7 @@ def _names_thing(word: str, things: frozenset[str]) -> bool:
     return word in things or word in STAND_INS or _OBJECT_ID.fullmatch(word) is not None
 
 
-def _cut_to_things(said: str, things: frozenset[str]) -> str:
+def _cut_to_things(said: str, things: frozenset[str], language: frozenset[str]) -> str:
     words = said.split(" ")
     folded = [w.casefold().strip(".,!?") for w in words]
     marks = [
@@ -198,114 +109,14 @@ def _cut_to_things(said: str, things: frozenset[str]) -> str:
     ]  # "a" is an article before it is object A
     if not marks:
         return said
+    last = marks[-1]
+    if not all(w in language for w in folded[last + 1 :]):
+        last = len(words) - 1  # "book nook": an unknown word may be what is meant
     first = 0
     for k in range(1, marks[0]):
         if folded[k] in ARTICLES | DEMONSTRATIVES:
             first = k + 1  # "i'd like a bowl": what comes after the last article before it
-    return " ".join(words[first : marks[-1] + 1]) or said
-
-
-LEAD_INS = frozenset({"as", "called", "named"})
-"""Words after which a name starts: "this should be known as cup parade", "saved as X"."""
-NAMED_SLOTS = ("name", "other", "new_name")
-
-
-def after_lead_ins(
-    slot_readings: dict[str, SlotReading], known: Names, *, language: frozenset[str]
-) -> dict[str, SlotReading]:
-    """Names that begin with words of the language up to "as" ("known as cup parade",
-    "it as maths homework"), without them: those words say how it is named, not the name."""
-    mended = dict(slot_readings)
-    for intent, reading in slot_readings.items():
-        slots = dict(reading.slots)
-        for slot in NAMED_SLOTS:
-            said = str(slots.get(slot, ""))
-            if said and said.casefold() not in known.folded:
-                slots[slot] = _after_lead_in(said, language)
-        if slots != reading.slots:
-            mended[intent] = replace(reading, slots=slots)
-    return mended
-
-
-def _after_lead_in(said: str, language: frozenset[str]) -> str:
-    words = said.split(" ")
-    folded = [clean_name(w).casefold() for w in words]
-    for k in range(min(len(words) - 1, MAX_LEAD_IN), 0, -1):
-        if folded[k - 1] in LEAD_INS and all(w in language for w in folded[:k]):
-            rest = clean_name(" ".join(words[k:]))
-            while len(rest.split(" ")) > 1 and rest.split(" ")[0].casefold() in ARTICLES:
-                rest = rest.split(" ", 1)[1]
-            return rest
-    return said
-
-
-MAX_LEAD_IN = 4
-
-
-def with_names_said(
-    slot_readings: dict[str, SlotReading],
-    wording: Wording,
-    known: Names,
-    *,
-    intents: Collection[Intent],
-) -> dict[str, SlotReading]:
-    """For likely intents about learned scenes that no template could read, the learned names
-    the utterance says, in order: "I wonder how close this is to the library" compares with
-    the library however the question was put. A name is a name only as a whole learned name."""
-    wanted = [i for i in intents if i in NAMES_SAID_FORMS and i not in slot_readings]
-    if not wanted:
-        return slot_readings
-    spans = _learned_spans(wording, known)
-    if not spans or len(spans) > 2:
-        return slot_readings
-    mended = dict(slot_readings)
-    for intent in wanted:
-        form = _form(NAMES_SAID_FORMS[intent][len(spans) - 1])
-        if form is None:
-            continue
-        said = [clean_name(wording.span(first, last)) for first, last in spans]
-        slots = dict(zip(("name", "other"), said, strict=False))
-        inside = frozenset(k for first, last in spans for k in range(first, last + 1))
-        mended[intent] = SlotReading(form, {**form.fixed, **slots}, 0, FOUND_NAME_FIT, inside)
-    return mended
-
-
-def _learned_spans(wording: Wording, known: Names) -> list[tuple[int, int]]:
-    """Where whole learned names stand in the utterance (first and last word), longest first
-    at each place, not overlapping (the last utterance's are kept: two steps ask)."""
-    if _LAST_SPANS[0] is not wording or _LAST_SPANS[1] is not known:
-        _LAST_SPANS[:] = [wording, known, _spans(wording, known)]
-    spans: list[tuple[int, int]] = _LAST_SPANS[2]
-    return spans
-
-
-_LAST_SPANS: list[Any] = [None, None, []]
-
-
-def _spans(wording: Wording, known: Names) -> list[tuple[int, int]]:
-    words = [w.text for w in wording.words]
-    spans, i = [], 0
-    while i < len(words):
-        length = known.longest_at(words, i)
-        if not length:
-            i += 1
-            continue
-        spans.append((i, i + length - 1))
-        i += length
-    return spans
-
-
-def _form(form_id: str) -> Form | None:
-    return next((f for f in forms() if f.id == form_id), None)
-
-
-def _known_ending(said: str, known: Names) -> str | None:
-    """The longest learned name that the phrase `said` ends in, after a word boundary."""
-    words = said.split()
-    return next(
-        (" ".join(words[k:]) for k in range(1, len(words)) if " ".join(words[k:]) in known.folded),
-        None,
-    )
+    return " ".join(words[first : last + 1]) or said
 
 
 STAND_INS = frozenset(
@@ -336,8 +147,3 @@ def _misspelt_thing(word: str, things: frozenset[str]) -> bool:
 
     near = process.extract(word, things, scorer=OSA.distance, score_cutoff=1, limit=3)
     return any(is_slip(word, str(thing)) for thing, _, _ in near)
-
-
-def clean_name(raw: str) -> str:
-    """A scene name as the person wrote it, without quotes or white space at its ends."""
-    return " ".join(raw.split()).strip("\"'`\u201c\u201d\u2018\u2019").strip()

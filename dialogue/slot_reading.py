@@ -347,7 +347,7 @@ def _slots(
         if name in FREE_SLOTS:
             first = starts.index(match.start(name))
             last = first + value.count(" ")
-            cut = _trimmed(wording, kept[first : last + 1])
+            cut = trimmed(wording, kept[first : last + 1])
             if cut is None or (
                 name in NAME_SLOTS and cut.split()[0].casefold() in NEVER_FIRST_IN_A_NAME
             ):
@@ -358,7 +358,7 @@ def _slots(
     return slots
 
 
-def _trimmed(wording: Wording, indices: list[int]) -> str | None:
+def trimmed(wording: Wording, indices: list[int]) -> str | None:
     """The typed words at `indices`, without articles and fillers at either end, up to a
     clause's comma ("a breakfast table, please remember it"); never only a pronoun."""
     indices = _first_clause(wording, indices)

@@ -10,7 +10,7 @@ Three steps, each over the one description of the language (language.toml):
    breakfast table" (a scene) and "delete the red mug" (an object) look like what they are;
 3. the slots (slot_reading.py): the best template of each likely intent, a matching template
    also counting for its intent; what the slots name is resolved against the learned scenes
-   and the things a table holds (slot_grounding.py).
+   and the things a table holds (name_grounding.py, slot_grounding.py).
 The result carries a confidence in [0, 1]; the manager asks instead of acting below
 `ASK_BELOW`, and confirms a memory-changing reading below `CONFIRM_BELOW`."""
 
@@ -24,6 +24,7 @@ from functools import lru_cache
 from scenechat.dialogue.intent_model import Scores
 from scenechat.dialogue.language import forms
 from scenechat.dialogue.language import things as object_words
+from scenechat.dialogue.name_grounding import clean_name
 from scenechat.dialogue.reading_model import (
     THING,
     Names,
@@ -35,7 +36,7 @@ from scenechat.dialogue.reading_model import (
     name_index,
 )
 from scenechat.dialogue.request import Intent, Request
-from scenechat.dialogue.slot_grounding import clean_name, grounded, names_a_thing
+from scenechat.dialogue.slot_grounding import grounded, names_a_thing
 from scenechat.dialogue.slot_reading import SlotReading, read_slots
 from scenechat.dialogue.wording import Wording, words_of
 

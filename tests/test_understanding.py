@@ -17,8 +17,9 @@ from bench.understanding import corpus, evaluate, known_names
 from scenechat.dialogue import DialogueManager
 from scenechat.dialogue.language import completions, forms, help_text, readme_table
 from scenechat.dialogue.manager import HANDLERS
+from scenechat.dialogue.name_grounding import _after_lead_in
 from scenechat.dialogue.request import INTENTS, Request
-from scenechat.dialogue.slot_grounding import _after_lead_in, _cut_to_things, names_a_thing
+from scenechat.dialogue.slot_grounding import _cut_to_things, names_a_thing
 from scenechat.dialogue.understanding import CONFIRM_BELOW, read, refused
 from scenechat.grounding import demo_frame
 from scenechat.memory import IN_MEMORY, SceneMemory
@@ -112,6 +113,11 @@ def test_every_intent_has_examples_and_every_example_reads_as_its_own_intent() -
         ("take C off again", "edit", {"action": "remove", "object": "C"}),
         ("nudge the mug back a little bit", "edit", {"action": "move", "object": "mug",
                                                      "direction": "back"}),
+        # a rename no template has, of the one learned name said, to the name after "called"
+        ("I'd rather the reading desk were called the book nook", "rename",
+         {"name": "reading desk", "new_name": "book nook"}),
+        ("this whole thing here is what I'd call my garden bench", "teach",
+         {"name": "garden bench"}),
     ],
 )  # fmt: skip
 def test_slots_come_through_intact(said: str, intent: str, slots: dict[str, object]) -> None:
@@ -149,21 +155,28 @@ def test_a_phrase_names_a_thing_by_kind_id_misspelling_or_stand_in(
     ("phrase", "cut"),
     [("you shift the plate", "plate"), ("c2 back", "c2"), ("notebook been put", "notebook"),
      ("i'd like a bowl", "bowl"), ("book left of the cup", "book left of the cup"),
-     ("red one", "red one"), ("Rome", "Rome")],
+     ("red one", "red one"), ("Rome", "Rome"), ("book nook", "book nook")],
 )  # fmt: skip
 def test_an_object_phrase_is_cut_to_the_words_that_name_things(phrase: str, cut: str) -> None:
+    """Only words of the language go after the thing: "nook" is not one, so a "book nook" is
+    not a book (removing book B for "get rid of the book nook" was the bug)."""
     things = frozenset({"plate", "notebook", "bowl", "book", "cup"})
-    assert _cut_to_things(phrase, things) == cut
+    language = frozenset({"back", "been", "put", "you", "shift", "like", "left", "of", "the"})
+    assert _cut_to_things(phrase, things, language) == cut
 
 
 @pytest.mark.parametrize(
     ("name", "plain"),
     [("known as cup parade", "cup parade"), ("it as a maths corner", "maths corner"),
-     ("tea as usual", "tea as usual"), ("as", "as")],
+     ("tea as usual", "tea as usual"), ("as", "as"),
+     ("what I'd call my reading corner", "reading corner"),
+     ("name tag corner", "name tag corner")],
 )  # fmt: skip
 def test_words_saying_how_a_scene_is_named_are_not_its_name(name: str, plain: str) -> None:
-    """ "known" and "it" are words of the language, "tea" is not: "tea as usual" is a name."""
-    assert _after_lead_in(name, frozenset({"known", "it", "as"})) == plain
+    """ "known" and "it" are words of the language, "tea" is not: "tea as usual" is a name;
+    "call" and "name" lead in only after such words ("name tag corner" is a name)."""
+    language = frozenset({"known", "it", "as", "what", "i", "would", "call", "name", "tag"})
+    assert _after_lead_in(name, language) == plain
 
 
 def test_an_edit_without_an_action_changes_nothing_on_the_table() -> None:
