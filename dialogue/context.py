@@ -20,6 +20,8 @@ from scenechat.memory import SceneMemory
 from scenechat.reasoner import ClassTable, SceneIndividual, ranked, recognition_degrees
 
 FloatArray = npt.NDArray[np.float64]
+MAX_UNDO = 50
+"""How many changes (edits of the demo table, changes to memory) "undo" keeps in order."""
 
 
 class Context:
@@ -49,10 +51,45 @@ class Context:
         self.chosen: tuple[str, str] | None = None
         """(phrase, object id) while a "which one?" answer replays the original utterance."""
         self._recognised: tuple[ClassTable, GroundedScene, FloatArray] | None = None
+        self._changes: list[Frame | None] = []
+        """What "undo" takes back, last first: the table before an edit of it, or None for a
+        change to memory (memory.undo() knows what that was)."""
+        self._seen_version = memory.version
 
     def set_frame(self, frame: Frame) -> None:
-        """New percepts (already validated)."""
+        """New percepts (already validated): edits made before are no longer undone."""
         self.world = ground(frame)
+        self._changes = [c for c in self._changes if c is None]
+
+    def edit_frame(self, frame: Frame) -> None:
+        """The demo table as an edit left it, kept so that "undo" can put it back."""
+        self._note_memory_changes()
+        self._changes.append(self.world.frame)
+        del self._changes[:-MAX_UNDO]
+        self.world = ground(frame)
+
+    def undo_edit(self) -> bool:
+        """Put the table back as it was before the last edit, if that edit is the last change
+        (else the change to memory is: the caller undoes it and says `memory_undone`)."""
+        self._note_memory_changes()
+        if not self._changes or self._changes[-1] is None:
+            return False
+        before = self._changes.pop()
+        assert before is not None  # checked above; for the type checker
+        self.world = ground(before)
+        return True
+
+    def memory_undone(self) -> None:
+        """The last change to memory was taken back (that is not a change to take back)."""
+        if self._changes and self._changes[-1] is None:
+            self._changes.pop()
+        self._seen_version = self.memory.version
+
+    def _note_memory_changes(self) -> None:
+        changed = self.memory.version - self._seen_version
+        self._changes.extend([None] * max(0, min(changed, MAX_UNDO)))
+        del self._changes[:-MAX_UNDO]
+        self._seen_version = self.memory.version
 
     def ask(self, question: Question) -> None:
         self.question = question

@@ -121,7 +121,7 @@ def edit(ctx: Context, utterance: str, request: Request) -> Turn:
 
 def _show(ctx: Context, utterance: str, request: Request) -> Turn:
     scene = f"S{request.scene_number or 1}"
-    ctx.set_frame(demo_frame(scene))
+    ctx.edit_frame(demo_frame(scene))
     features = replies.features_text(list(ctx.individual.items())) or "no features"
     reply = f"The demo table now shows the paper's scene {scene}: {features}."
     return ctx.turn(utterance, "edit", reply, scene=ctx.individual)
@@ -141,7 +141,7 @@ def _put(ctx: Context, utterance: str, request: Request) -> Turn:
         frame, new = with_object(ctx.world.frame, type_name, relation=relation, landmark=landmark)
     except EditRefusedError as refused:
         return ctx.turn(utterance, "edit", f"I cannot put a {type_name.lower()}: {refused}.")
-    ctx.set_frame(frame)
+    ctx.edit_frame(frame)
     where = f" {relation.replace('_', ' ')} {landmark}" if landmark and relation else ""
     return _edited(ctx, utterance, f"I put a {type_name.lower()} ({new}){where}.")
 
@@ -162,7 +162,7 @@ def _move(ctx: Context, utterance: str, request: Request) -> Turn:
         move = moved(ctx.world.frame, object_id, direction, distance_m=distance_m)
     except EditRefusedError as refused:
         return ctx.turn(utterance, "edit", str(refused))
-    ctx.set_frame(move.frame)
+    ctx.edit_frame(move.frame)
     done = f"I moved {object_id} {direction} by {move.distance_m * 100:.0f} cm"
     if move.blocked_by is not None:  # stopped short rather than into another box
         done += f" (not {distance_m * 100:.0f}: {move.blocked_by} is in the way)"
@@ -186,7 +186,7 @@ def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
         frame = with_placed(ctx.world.frame, object_id, relation=relation, landmark=landmark)
     except EditRefusedError as refused:
         return ctx.turn(utterance, "edit", f"I cannot move {object_id}: {refused}.")
-    ctx.set_frame(frame)
+    ctx.edit_frame(frame)
     return _edited(ctx, utterance, f"I moved {object_id} {place} {landmark}.")
 
 
@@ -194,7 +194,7 @@ def _remove(ctx: Context, utterance: str, request: Request) -> Turn:
     object_id = _target(ctx, utterance, request.object or "")
     if isinstance(object_id, Turn):
         return object_id
-    ctx.set_frame(without(ctx.world.frame, object_id))
+    ctx.edit_frame(without(ctx.world.frame, object_id))
     return _edited(ctx, utterance, f"I took {object_id} away.")
 
 

@@ -196,3 +196,34 @@ def test_no_edit_sequence_leaves_two_boxes_overlapping(sequence: list[tuple[str,
         for o in frame.objects:
             assert o.position_in_table_m is not None
             assert o.position_in_table_m[2] - o.size_m[2] / 2 >= -1e-6, (o.id, step)
+
+
+def test_undo_after_an_edit_puts_the_table_back_and_keeps_what_was_learned() -> None:
+    """ "remove B", "oops, undo that" used to forget the scene taught before the edit."""
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S1"))
+    robot.handle("this is a reading corner")
+    table = robot.world.frame
+    robot.handle("remove B")
+    robot.handle("move D left by 10 cm")
+    assert [o.id for o in robot.world.frame.objects] == ["D"]
+    assert robot.handle("undo").intent == "undo"  # the move back first ...
+    assert [o.id for o in robot.world.frame.objects] == ["D"]
+    robot.handle("undo")  # ... then the removal
+    assert robot.world.frame == table
+    assert robot.memory.names() == ("reading corner",)
+    robot.handle("undo")  # no edit left: the change to memory
+    assert robot.memory.names() == ()
+
+
+def test_undo_takes_back_a_change_to_memory_made_after_an_edit_first() -> None:
+    robot = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S1"))
+    robot.handle("put a cup right of D")
+    robot.handle("this is a tea shelf")
+    edited = robot.world.frame
+    assert [o.id for o in edited.objects] == ["B", "D", "C"]
+    assert robot.memory.names() == ("tea shelf",)
+    robot.handle("undo")
+    assert robot.memory.names() == ()
+    assert robot.world.frame == edited  # the edit stays until undone on its own
+    robot.handle("undo")
+    assert [o.id for o in robot.world.frame.objects] == ["B", "D"]
