@@ -46,9 +46,10 @@ class Names:
         return 0
 
     def kept(self, things: frozenset[str]) -> frozenset[str]:
-        """The names' words and `things`: never typo-corrected (made once per pair)."""
+        """The names' words, `things` and the words people wrote in examples of what the robot
+        does not do: never typo-corrected (made once per pair)."""
         if things not in self.kept_with:
-            self.kept_with[things] = things | self.words
+            self.kept_with[things] = things | self.words | other_words()
         return self.kept_with[things]
 
 
@@ -259,6 +260,37 @@ def language() -> frozenset[str]:
     return frozenset(w for w in words if w.isalpha() and w not in (SCENE, THING)) | ARTICLES
 
 
+@cache
+def other_words() -> frozenset[str]:
+    """Words written at least twice in the out-of-domain examples and not of the language:
+    English the robot has no use for, but no typo either ("were" is not "where", "year" not
+    "yea"); a typo is rarely written the same way twice."""
+    counts: Counter[str] = Counter()
+    for form in forms():
+        if form.intent == "out_of_domain":
+            for ex in form.examples:
+                plain = words_of(ex.text, language=frozenset(), fix=False)
+                counts.update(w.text for w in plain.words)
+    words = {w for w, n in counts.items() if n >= 2 and w.isalpha()} - language()
+    return frozenset(words - _slips_of(language()))
+
+
+def _slips_of(words: frozenset[str]) -> set[str]:
+    """The forms fingers make of `words` by swapping two letters next to each other, or by
+    leaving one inside out of a long word ("teh", "forgt"): typos written into examples on
+    purpose. A short word with a letter fewer is often a word ("were", "where")."""
+    slips: set[str] = set()
+    for word in words:
+        for i in range(len(word) - 1):
+            slips.add(word[:i] + word[i + 1] + word[i] + word[i + 2 :])
+        if len(word) > SHORT_SLIP:
+            slips.update(word[:i] + word[i + 1 :] for i in range(1, len(word) - 1))
+    return slips - words
+
+
+SHORT_SLIP = 5
+
+
 TYPO_RARITY = 10
 """A word written this many times less often than a word it is a slip of inside (see
 `_inner_slip`) is that word's typo ("waht", "teh", "forgt" in examples written with typos on
@@ -293,7 +325,14 @@ def warm_up() -> threading.Thread:
     from scenechat.dialogue.slot_reading import templates  # noqa: PLC0415 - same layer, later
 
     worker = threading.Thread(
-        target=lambda: (model(), linear(), intent_score("x", "teach"), language(), templates()),
+        target=lambda: (
+            model(),
+            linear(),
+            intent_score("x", "teach"),
+            language(),
+            other_words(),
+            templates(),
+        ),
         name="scenechat-language",
         daemon=True,
     )

@@ -350,3 +350,11 @@ def test_a_reading_does_not_depend_on_the_process_hash_seed() -> None:
         for seed in ("0", "1", "3", "7")
     }
     assert len(outputs) == 1, outputs
+
+
+def test_english_words_the_robot_has_no_use_for_are_not_typos_of_its_own() -> None:
+    """ "were" is not a slip of "where", nor "year" of "yea": words written in the examples of
+    what it cannot do are words; a swap like "teh" is still a typo."""
+    assert read("so the reading desk were called the book nook").request.corrected is None
+    assert read("happy new year").request.corrected is None
+    assert read("wehre is teh cup", things=THINGS).request.corrected == "where is the cup"
