@@ -96,6 +96,7 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
     first_prompt = _first_prompt_s()
     on_terminal = _first_prompt_on_terminal_s()
     on_new_machine = _first_prompt_on_terminal_s(fresh_cache=True)
+    first_answer = _first_answer_s()
     turns = sum(len(v) for v in by_intent.values())
     print_table(
         f"Turn latency at {len(memory)} learned scenes ({turns} turns; ms as each turn reports)",
@@ -106,7 +107,9 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
         f"  slowest turn {worst:.2f} ms (target {TARGET_MS:.0f} ms); first prompt after "
         f"{first_prompt:.2f} s on a pipe, {on_terminal:.2f} s on a terminal, "
         f"{on_new_machine:.2f} s on a terminal with no trained weights cached yet (target "
-        f"{FIRST_PROMPT_TARGET_S} s; {TERMINAL_PROMPT_TARGET_S} s on a terminal)"
+        f"{FIRST_PROMPT_TARGET_S} s; {TERMINAL_PROMPT_TARGET_S} s on a terminal); an "
+        f"utterance typed at once answered {first_answer:.2f} s after start (it waits for the "
+        "reader to be built)"
     )
     print_table(
         f"Table turns on {CROWDED_OBJECTS} objects from geometry (ms as each turn reports)",
@@ -124,6 +127,7 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
         "first_prompt_s": first_prompt,
         "first_prompt_on_terminal_s": on_terminal,
         "first_prompt_on_terminal_no_cache_s": on_new_machine,
+        "first_answer_s": first_answer,
         "targets_met": worst <= TARGET_MS
         and first_prompt <= FIRST_PROMPT_TARGET_S
         and max(on_terminal, on_new_machine) <= TERMINAL_PROMPT_TARGET_S,
@@ -177,6 +181,32 @@ def _first_prompt_on_terminal_s(*, runs: int = 3, fresh_cache: bool = False) -> 
             process.wait(timeout=60)
             os.close(leader)
     return statistics.median(samples)
+
+
+def _first_answer_s() -> float:
+    """Seconds from starting `scenechat` until it has answered an utterance typed as soon as
+    the prompt showed: the prompt does not wait for the reader to be built, this one does."""
+    script = Path(sys.executable).with_name("scenechat")
+    with tempfile.TemporaryDirectory() as home:
+        started = time.perf_counter()
+        process = subprocess.Popen(
+            [str(script), "--memory", ":memory:", "--record", f"{home}/s.rrd"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        assert process.stdin is not None
+        assert process.stdout is not None
+        seen = ""
+        while "you> " not in seen:
+            seen += process.stdout.read(1)
+        process.stdin.write("help\n")
+        process.stdin.flush()
+        while seen.count("you> ") < 2:
+            seen += process.stdout.read(1)
+        elapsed = time.perf_counter() - started
+        process.communicate("quit\n", timeout=60)
+    return elapsed
 
 
 def _first_prompt_s() -> float:

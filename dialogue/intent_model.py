@@ -12,14 +12,15 @@ from __future__ import annotations
 import itertools
 import math
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from scenechat.dialogue.request import Intent
+from scenechat.dialogue.request import INTENTS, Intent
 
 NEIGHBOURS = 2
 """An intent scores the mean cosine of its two examples nearest the utterance."""
@@ -114,11 +115,53 @@ class IntentModel:
             (v for _, values in postings.values() for v in values), dtype=np.float64
         )
         """The examples' unit vectors by column: the rows that have each feature, and its value."""
-        self._searched = np.diff(self._column_starts) <= NEIGHBOUR_SHARE * total
-        self._once = np.array([_weight(f, 1) * self._idf[f] for f in postings])
-        """A feature's weight when it occurs once, as it nearly always does in an utterance."""
         self._words = frozenset(f[2:] for f in frequency if f.startswith("w:"))
+        self._derive()
+
+    def _derive(self) -> None:
+        """What follows from the stored arrays (built or loaded)."""
+        total = self._examples
+        self._searched = np.diff(self._column_starts) <= NEIGHBOUR_SHARE * total
+        self._once = np.array([_weight(f, 1) * self._idf[f] for f in self.columns])
+        """A feature's weight when it occurs once, as it nearly always does in an utterance."""
         self._parts: dict[int, tuple[IntArray, IntArray, FloatArray, int]] = {}
+
+    def arrays(self) -> dict[str, npt.NDArray[Any]]:
+        """Everything `from_arrays` needs, as plain arrays of numbers and strings."""
+        features = list(self.columns)
+        return {
+            "intents": np.array(self._intents, dtype=str),
+            "label": self._label,
+            "starts": np.asarray(self._starts, dtype=np.int64),
+            "features": np.array(features, dtype=str),
+            "idf": np.array([self._idf[f] for f in features]),
+            "column_starts": self._column_starts,
+            "rows": self._rows.astype(np.int32),  # fewer than 2**31 examples: half the file
+            "values": self._values,
+            "words": np.array(sorted(self._words), dtype=str),
+            "examples": np.array([self._examples], dtype=np.int64),
+        }
+
+    @classmethod
+    def from_arrays(cls, saved: Mapping[str, npt.NDArray[Any]]) -> IntentModel:
+        """The model `arrays` describes, as it was built (raises KeyError or ValueError on
+        arrays that do not describe one)."""
+        made = cls.__new__(cls)
+        made._intents = tuple(_intent(str(i)) for i in saved["intents"])
+        made._label = np.asarray(saved["label"], dtype=np.int64)
+        made._starts = np.asarray(saved["starts"], dtype=np.int64)
+        features = [str(f) for f in saved["features"]]
+        made.columns = {f: j for j, f in enumerate(features)}
+        made._idf = dict(zip(features, saved["idf"].tolist(), strict=True))
+        made._column_starts = np.asarray(saved["column_starts"], dtype=np.int64)
+        made._rows = np.asarray(saved["rows"], dtype=np.int64)
+        made._values = np.asarray(saved["values"], dtype=np.float64)
+        made._words = frozenset(str(w) for w in saved["words"])
+        made._examples = int(saved["examples"][0])
+        if len(made._column_starts) != len(features) + 1 or len(made._rows) != len(made._values):
+            raise ValueError("inconsistent intent model arrays")
+        made._derive()
+        return made
 
     @property
     def intents(self) -> tuple[Intent, ...]:
@@ -199,6 +242,12 @@ class IntentModel:
         return _cosines(
             self._column_starts, self._rows, self._values, columns, unit, size=self._examples
         )
+
+
+def _intent(name: str) -> Intent:
+    if name not in INTENTS:
+        raise ValueError(f"not an intent: {name!r}")
+    return name
 
 
 def _cosines(

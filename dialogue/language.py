@@ -52,8 +52,14 @@ class Form:
 
 
 @cache
+def language_text() -> str:
+    """language.toml as written (what a cache of things built from it is keyed by)."""
+    return resources.files("scenechat.dialogue").joinpath("language.toml").read_text("utf-8")
+
+
+@cache
 def _description() -> Mapping[str, Any]:
-    text = resources.files("scenechat.dialogue").joinpath("language.toml").read_text("utf-8")
+    text = language_text()
     return tomllib.loads(text)
 
 

@@ -8,15 +8,18 @@ stand-in words on both sides, so "delete the breakfast table" (a scene the robot
 
 from __future__ import annotations
 
+import hashlib
+import sys
 import threading
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cache, lru_cache
+from pathlib import Path
 
 from scenechat.dialogue import linear_model, weights_cache
 from scenechat.dialogue.intent_model import IntentModel, Scores
-from scenechat.dialogue.language import FREE_SLOTS, Example, forms, things
+from scenechat.dialogue.language import FREE_SLOTS, Example, forms, language_text, things
 from scenechat.dialogue.request import Intent
 from scenechat.dialogue.slot_reading import ARTICLES
 from scenechat.dialogue.slot_values import DIRECTIONS, NUMBERS
@@ -187,8 +190,34 @@ def _training_pairs() -> tuple[tuple[str, Intent], ...]:
 
 @cache
 def _built_model() -> IntentModel:
+    """Loaded from the cache when built before from exactly this language and this code."""
+    saved = weights_cache.load_arrays("intent-neighbours", _model_key())
+    if saved is not None:
+        try:
+            return IntentModel.from_arrays(saved)
+        except (KeyError, ValueError, IndexError):
+            pass  # damaged or of another shape: build it again
     pairs = _training_pairs()
-    return IntentModel([t for t, _ in pairs], [i for _, i in pairs])
+    made = IntentModel([t for t, _ in pairs], [i for _, i in pairs])
+    weights_cache.save_arrays("intent-neighbours", _model_key(), made.arrays())
+    return made
+
+
+def _digest(source: Path) -> str:
+    return hashlib.sha256(source.read_bytes()).hexdigest()
+
+
+@cache
+def _model_key() -> str:
+    """A hash of what the vectors are made from: the language's text, and the code and
+    settings that turn it into vectors (a changed line in either builds them again)."""
+    from scenechat.dialogue import intent_model, language, wording  # noqa: PLC0415
+
+    modules = (intent_model, language, wording, sys.modules[__name__])
+    sources = [_digest(Path(module.__file__ or "")) for module in modules]
+    settings = [intent_model.CHAR_GRAMS, intent_model.COMMON_SHARE, intent_model.WORD_WEIGHT,
+                intent_model.NEIGHBOUR_SHARE]  # fmt: skip
+    return weights_cache.key_of([language_text(), *sources, repr(settings)])
 
 
 LINEAR_WEIGHT = 0.4
@@ -228,8 +257,7 @@ def _trained_linear() -> linear_model.LinearIntentModel:
     """Loaded from the cache when trained before on exactly these examples and features."""
     near = _built_model()
     key = weights_cache.key_of(
-        [linear_model.SETTINGS, *near.intents, *near.columns]
-        + [f"{intent}:{text}" for text, intent in _training_pairs()]
+        [repr(linear_model.SETTINGS), _model_key(), _digest(Path(linear_model.__file__))]
     )
     saved = weights_cache.load(key)
     if linear_model.fits(saved, features=len(near.columns), intents=near.intents):

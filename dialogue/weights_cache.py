@@ -1,7 +1,8 @@
 """Trained weights kept between runs, so that a new process need not train them again.
 
-Training the linear intent model takes about a second; loading it takes milliseconds. The
-weights are kept in the user's cache directory (`$SCENECHAT_CACHE_DIR`, else
+Training the linear intent model takes about a second, and building the neighbours' vectors
+about as long again; loading either takes milliseconds. They are kept in the user's cache
+directory (`$SCENECHAT_CACHE_DIR`, else
 `$XDG_CACHE_HOME/scenechat`, else `~/.cache/scenechat`), one file per key: a hash of
 everything they were trained from (the examples, the features, the trainer's settings), so a
 changed language or trainer never meets old weights. A file is written to a temporary name and
@@ -14,8 +15,9 @@ from __future__ import annotations
 import hashlib
 import os
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -42,23 +44,41 @@ def key_of(parts: Iterable[str]) -> str:
 
 
 def load(key: str) -> dict[str, npt.NDArray[np.float32]] | None:
-    """The arrays saved under `key`, or None when there are none or they cannot be read."""
-    path = cache_dir() / f"intent-weights-{key}.npz"
+    """The weights saved under `key`, or None when there are none or they cannot be read."""
+    saved = load_arrays("intent-weights", key)
+    if saved is None:
+        return None
     try:
-        with np.load(path, allow_pickle=False) as saved:
-            return {name: np.asarray(saved[name], dtype=np.float32) for name in saved.files}
-    except (OSError, ValueError, KeyError):
+        return {name: np.asarray(array, dtype=np.float32) for name, array in saved.items()}
+    except ValueError:
         return None
 
 
 def save(key: str, *, weights: npt.NDArray[np.float32], bias: npt.NDArray[np.float32]) -> None:
     """Keep the weights under `key`; quietly nothing when the cache cannot be written."""
+    save_arrays("intent-weights", key, {"weights": weights, "bias": bias})
+
+
+def load_arrays(kind: str, key: str) -> dict[str, npt.NDArray[Any]] | None:
+    """The arrays of `kind` saved under `key` as they were saved (numbers and strings, never
+    pickled objects), or None when there are none or they cannot be read."""
+    path = cache_dir() / f"{kind}-{key}.npz"
+    try:
+        with np.load(path, allow_pickle=False) as saved:
+            return {name: saved[name] for name in saved.files}
+    except (OSError, ValueError, KeyError, EOFError):
+        return None
+
+
+def save_arrays(kind: str, key: str, arrays: Mapping[str, npt.NDArray[Any]]) -> None:
+    """Keep `arrays` under `key`: written to a temporary name and renamed; quietly nothing
+    when the cache cannot be written."""
     folder = cache_dir()
     try:
         folder.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
         with os.fdopen(handle, "wb") as out:
-            np.savez(out, weights=weights, bias=bias)
-        os.replace(temporary, folder / f"intent-weights-{key}.npz")
-    except OSError:
+            np.savez(out, allow_pickle=False, **arrays)
+        os.replace(temporary, folder / f"{kind}-{key}.npz")
+    except (OSError, ValueError):
         return

@@ -153,7 +153,7 @@ def test_a_second_start_loads_the_weights_and_a_damaged_file_is_trained_again(
     monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path))
     reading_model._trained_linear.cache_clear()
     first = reading_model.linear()
-    (saved,) = tmp_path.iterdir()
+    (saved,) = tmp_path.glob("intent-weights-*.npz")
     reading_model._trained_linear.cache_clear()
 
     def no_training(*_: object, **__: object) -> None:
@@ -169,3 +169,54 @@ def test_a_second_start_loads_the_weights_and_a_damaged_file_is_trained_again(
     assert np.allclose(mended.weights, first.weights)
     assert understand("forget the reading desk", names=["reading desk"]).intent == "forget"
     reading_model._trained_linear.cache_clear()
+
+
+def test_a_second_start_loads_the_neighbours_and_a_damaged_file_is_built_again(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path))
+    reading_model._built_model.cache_clear()
+    first = reading_model._built_model()
+    (saved,) = tmp_path.glob("intent-neighbours-*.npz")
+    reading_model._built_model.cache_clear()
+
+    def no_building(*_: object, **__: object) -> None:
+        raise AssertionError("built again although the vectors were saved")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(IntentModel, "__init__", no_building)
+        again = reading_model._built_model()
+    assert again.read("forget the cafe")[0] == first.read("forget the cafe")[0]
+    saved.write_bytes(b"damaged")
+    reading_model._built_model.cache_clear()
+    mended = reading_model._built_model()
+    assert mended.read("forget the cafe")[0] == first.read("forget the cafe")[0]
+    reading_model._built_model.cache_clear()
+
+
+def test_the_neighbours_model_read_back_from_its_arrays_scores_exactly_as_built(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A chat that loads the vectors from the cache must answer as one that built them."""
+    monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path / "cache"))
+    built = IntentModel([t for t, _ in EXAMPLES], [i for _, i in EXAMPLES])
+    weights_cache.save_arrays("intent-neighbours", "k", built.arrays())
+    saved = weights_cache.load_arrays("intent-neighbours", "k")
+    assert saved is not None
+    loaded = IntentModel.from_arrays(saved)
+    for said in ["call this the tea corner", "bye", "how similar is the desk", "zzz", ""]:
+        scores, columns, unit = built.read(said)
+        again, columns_again, unit_again = loaded.read(said)
+        assert again == scores
+        assert np.array_equal(columns, columns_again)
+        assert np.array_equal(unit, unit_again)
+        assert loaded.knows_a_word(said) == built.knows_a_word(said)
+
+
+def test_arrays_that_describe_no_model_are_refused() -> None:
+    built = IntentModel([t for t, _ in EXAMPLES], [i for _, i in EXAMPLES])
+    damaged = {**built.arrays(), "rows": built.arrays()["rows"][:-1]}
+    with pytest.raises(ValueError, match="inconsistent"):
+        IntentModel.from_arrays(damaged)
+    with pytest.raises(ValueError, match="not an intent"):
+        IntentModel.from_arrays({**built.arrays(), "intents": np.array(["teach", "fly"])})

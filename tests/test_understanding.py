@@ -13,7 +13,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from bench.understanding import corpus, evaluate, known_names
+from bench.understanding import corpus, evaluate, names_for
 from scenechat.dialogue import DialogueManager
 from scenechat.dialogue.language import completions, forms, help_text, readme_table
 from scenechat.dialogue.manager import HANDLERS
@@ -303,26 +303,27 @@ def test_memory_never_changes_on_an_unclear_reading_without_a_question(lines: li
 
 
 HELD_OUT_FLOOR = {
-    "test": {"intent_accuracy": 0.98, "slot_exact_match": 0.95},
-    "test2": {"intent_accuracy": 0.955, "slot_exact_match": 0.94},
+    "test": {"intent_accuracy": 0.985, "slot_exact_match": 0.97},
+    "test2": {"intent_accuracy": 0.97, "slot_exact_match": 0.965},
+    "test3": {"intent_accuracy": 0.97, "slot_exact_match": 0.95},
 }
 HELD_OUT_CEILING = {
     "test": {"out_of_domain_acted_on": 0.02},
     "test2": {"out_of_domain_acted_on": 0.02},
+    "test3": {"out_of_domain_acted_on": 0.02},
 }
-"""The figures measured on the held-out corpora (bench/results: test 0.992 / 0.962 / 0.000,
-test2 0.963 / 0.951 / 0.011), less a rounding margin of a few lines: the language may get
-better, never worse, without this test being moved on purpose."""
-POOLS = {"test": "known_scenes", "test2": "known_scenes2"}
+"""The figures measured (bench/results: test 0.994 / 0.981 / 0.000, test2 0.979 / 0.975 /
+0.011, test3 0.981 / 0.962 / 0.000, its first and only measurement), less a rounding margin of
+a few lines: the language may get better, never worse, without this test being moved on
+purpose. test2 has been read while working since; test and test3 have not."""
 
 
-@pytest.mark.parametrize("held_out", ["test", "test2"])
-def test_held_out_accuracy_does_not_fall(held_out: str) -> None:
-    names = known_names(1000, pool=POOLS[held_out])
-    figures = evaluate(corpus(held_out), names=names).summary()
-    for key, floor in HELD_OUT_FLOOR[held_out].items():
+@pytest.mark.parametrize("corpus_name", ["test", "test2", "test3"])
+def test_accuracy_on_the_corpora_written_apart_does_not_fall(corpus_name: str) -> None:
+    figures = evaluate(corpus(corpus_name), names=names_for(corpus_name)).summary()
+    for key, floor in HELD_OUT_FLOOR[corpus_name].items():
         assert figures[key] >= floor, (key, figures[key])
-    for key, ceiling in HELD_OUT_CEILING[held_out].items():
+    for key, ceiling in HELD_OUT_CEILING[corpus_name].items():
         assert figures[key] <= ceiling, (key, figures[key])
 
 
