@@ -80,5 +80,19 @@ def save_arrays(kind: str, key: str, arrays: Mapping[str, npt.NDArray[Any]]) -> 
         with os.fdopen(handle, "wb") as out:
             np.savez(out, allow_pickle=False, **arrays)
         os.replace(temporary, folder / f"{kind}-{key}.npz")
+        _prune(folder, kind)
     except (OSError, ValueError):
         return
+
+
+KEPT_PER_KIND = 3
+"""How many files of a kind stay (the newest): a new language or version makes a new file,
+and the old ones would otherwise pile up (the neighbours' vectors are about 12 MB)."""
+
+
+def _prune(folder: Path, kind: str) -> None:
+    """Remove all but the newest `KEPT_PER_KIND` files of `kind` (another process that still
+    wanted one builds it again)."""
+    files = sorted(folder.glob(f"{kind}-*.npz"), key=lambda p: p.stat().st_mtime, reverse=True)
+    for old in files[KEPT_PER_KIND:]:
+        old.unlink(missing_ok=True)

@@ -9,6 +9,7 @@ unwritable cache never changes an answer.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -220,3 +221,19 @@ def test_arrays_that_describe_no_model_are_refused() -> None:
         IntentModel.from_arrays(damaged)
     with pytest.raises(ValueError, match="not an intent"):
         IntentModel.from_arrays({**built.arrays(), "intents": np.array(["teach", "fly"])})
+
+
+def test_the_cache_keeps_only_the_newest_files_of_a_kind(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Each new language or version writes a new file: old ones must not pile up."""
+    monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path))
+    weights = np.zeros((2, 3), dtype=np.float32)
+    for k in range(weights_cache.KEPT_PER_KIND + 2):
+        weights_cache.save(f"key{k}", weights=weights, bias=weights[0])
+        os.utime(tmp_path / f"intent-weights-key{k}.npz", (1_000 + k, 1_000 + k))
+    weights_cache.save_arrays("intent-neighbours", "other", {"a": weights})
+    kept = sorted(p.name for p in tmp_path.glob("intent-weights-*.npz"))
+    newest = range(2, weights_cache.KEPT_PER_KIND + 2)
+    assert kept == [f"intent-weights-key{k}.npz" for k in newest]
+    assert (tmp_path / "intent-neighbours-other.npz").exists()  # another kind is left alone
