@@ -1,10 +1,11 @@
 """Understanding, measured on held-out utterances nobody tuned the language to.
 
 The corpora (tests/data/understanding/) were written by people who never saw language.toml:
-`dev.jsonl` and `dev2.jsonl` may be read while working on the language; `test.jsonl` and
-`test2.jsonl` (a second held-out set, written later by someone else again, with its own
-learned names) are scored only. Each line has the text, the expected intent and the expected
-slots (tests/data/understanding/README.md).
+`dev.jsonl`, `dev2.jsonl` and `test2.jsonl` may be read while working on the language (test2
+was held out until it had been measured often enough to be worth reading); `test.jsonl` and
+`test3.jsonl` (written last, by someone else again, with its own learned names) are scored
+only. Each line has the text, the expected intent and the expected slots
+(tests/data/understanding/README.md).
 
 Scored as the robot behaves (`understanding.refused`: what the manager answers "I did not
 understand" to): intent accuracy (an out-of-domain line is right when it is refused, a line
@@ -158,13 +159,19 @@ def _score(result: Evaluation, line: dict[str, Any], reading: Reading) -> None:
         )
 
 
-def _names_for(corpus_name: str) -> list[str]:
+def names_for(corpus_name: str) -> list[str]:
     """The 1,000 learned names a corpus is scored against: its own pool, then padding."""
     if corpus_name == "dev2":
         return DEV2_SCENES + known_names(1000)[18:]
-    if corpus_name == "test2":
-        return known_names(1000, pool="known_scenes2")
+    if corpus_name in POOLS:
+        return known_names(1000, pool=POOLS[corpus_name])
     return known_names(1000)
+
+
+POOLS = {"test2": "known_scenes2", "test3": "known_scenes3"}
+"""The corpora with learned names of their own."""
+HELD_OUT = ("test", "test3")
+"""Scored only: nobody working on the language reads their lines or their misses."""
 
 
 def _same_slots(expected: dict[str, Any], read_slots: dict[str, Any]) -> bool:
@@ -184,16 +191,16 @@ def _value(value: Any) -> Any:
 def run(*, show_misses: bool = False) -> dict[str, Any]:
     """The held-out figures (and the dev set's, whose misses may be looked at)."""
     report: dict[str, Any] = {}
-    for name in ("dev", "dev2", "test", "test2"):
-        evaluation = evaluate(corpus(name), names=_names_for(name))
+    for name in ("dev", "dev2", "test2", "test", "test3"):
+        evaluation = evaluate(corpus(name), names=names_for(name))
         report[name] = evaluation.summary()
-        if show_misses and name in ("dev", "dev2"):
+        if show_misses and name not in HELD_OUT:
             for miss in evaluation.slot_misses:
                 print("  slots:", miss)
             for (e, r), n in evaluation.confusions.most_common():
                 print(f"  intent: expected {e}, read {r}: {n}")
     print_table(
-        "Understanding, 1,000 learned scene names (test, test2: held out, scored only)",
+        "Understanding, 1,000 learned scene names (test, test3: held out, scored only)",
         ["corpus", "lines", "intent", "slots", "OOD acted on", "asked", "p50 ms", "p95 ms",
          "p95 1st run"],
         [
@@ -203,7 +210,7 @@ def run(*, show_misses: bool = False) -> dict[str, Any]:
             for name, r in report.items()
         ],
     )  # fmt: skip
-    for name in ("test", "test2"):
+    for name in HELD_OUT:
         top = report[name]["confusions"][:8]
         pairs = ", ".join(f"{c['expected']}->{c['read']}: {c['count']}" for c in top)
         print(f"  {name} confusions (expected -> read: count):", pairs or "none")
