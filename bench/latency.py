@@ -93,10 +93,9 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
     ]
     worst = max(max(ms) for ms in by_intent.values())
     crowded = _crowded_table()
-    first_prompt = _first_prompt_s()
+    first_prompt, first_answer = _first_prompt_and_answer_s()
     on_terminal = _first_prompt_on_terminal_s()
     on_new_machine = _first_prompt_on_terminal_s(fresh_cache=True)
-    first_answer = _first_answer_s()
     turns = sum(len(v) for v in by_intent.values())
     print_table(
         f"Turn latency at {len(memory)} learned scenes ({turns} turns; ms as each turn reports)",
@@ -183,9 +182,10 @@ def _first_prompt_on_terminal_s(*, runs: int = 3, fresh_cache: bool = False) -> 
     return statistics.median(samples)
 
 
-def _first_answer_s() -> float:
-    """Seconds from starting `scenechat` until it has answered an utterance typed as soon as
-    the prompt showed: the prompt does not wait for the reader to be built, this one does."""
+def _first_prompt_and_answer_s() -> tuple[float, float]:
+    """Seconds from starting `scenechat` (recording on) until its prompt is printed, and until
+    it has answered an utterance typed as soon as the prompt showed: the prompt does not wait
+    for the reader to be built, the answer does."""
     script = Path(sys.executable).with_name("scenechat")
     with tempfile.TemporaryDirectory() as home:
         started = time.perf_counter()
@@ -200,30 +200,11 @@ def _first_answer_s() -> float:
         seen = ""
         while "you> " not in seen:
             seen += process.stdout.read(1)
+        prompt_s = time.perf_counter() - started
         process.stdin.write("help\n")
         process.stdin.flush()
         while seen.count("you> ") < 2:
             seen += process.stdout.read(1)
-        elapsed = time.perf_counter() - started
+        answer_s = time.perf_counter() - started
         process.communicate("quit\n", timeout=60)
-    return elapsed
-
-
-def _first_prompt_s() -> float:
-    """Seconds from starting `scenechat` (recording on) until its prompt is printed."""
-    script = Path(sys.executable).with_name("scenechat")
-    with tempfile.TemporaryDirectory() as home:
-        started = time.perf_counter()
-        process = subprocess.Popen(
-            [str(script), "--memory", ":memory:", "--record", f"{home}/s.rrd"],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            text=True,
-        )
-        assert process.stdout is not None
-        seen = ""
-        while "you> " not in seen:
-            seen += process.stdout.read(1)
-        elapsed = time.perf_counter() - started
-        process.communicate("quit\n", timeout=60)
-    return elapsed
+    return prompt_s, answer_s
