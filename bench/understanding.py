@@ -49,6 +49,7 @@ class Evaluation:
     intents_right: int = 0
     slots_right: int = 0
     out_of_domain: int = 0
+    refused_out_of_domain: int = 0
     acted_on: int = 0
     asked: int = 0
     confusions: Counter[tuple[str, str]] = field(default_factory=Counter)
@@ -67,6 +68,11 @@ class Evaluation:
         return self.slots_right / max(1, self.intents_right)
 
     @property
+    def refused_rate(self) -> float:
+        """Out-of-domain lines the robot said it cannot do or did not understand."""
+        return self.refused_out_of_domain / max(1, self.out_of_domain)
+
+    @property
     def acted_on_rate(self) -> float:
         return self.acted_on / max(1, self.out_of_domain)
 
@@ -76,6 +82,7 @@ class Evaluation:
             "intent_accuracy": self.intent_accuracy,
             "slot_exact_match": self.slot_exact_match,
             "out_of_domain_lines": self.out_of_domain,
+            "out_of_domain_refused": self.refused_rate,
             "out_of_domain_acted_on": self.acted_on_rate,
             "asked_rate": self.asked / self.lines,
             "confusions": [
@@ -145,6 +152,7 @@ def _score(result: Evaluation, line: dict[str, Any], reading: Reading) -> None:
     result.asked += not turned_away and request.confidence < ASK_BELOW
     if expected == "out_of_domain":
         right = turned_away
+        result.refused_out_of_domain += turned_away
     else:
         right = not turned_away and request.intent == expected
     if not right:
@@ -201,12 +209,12 @@ def run(*, show_misses: bool = False) -> dict[str, Any]:
                 print(f"  intent: expected {e}, read {r}: {n}")
     print_table(
         "Understanding, 1,000 learned scene names (test, test3: held out, scored only)",
-        ["corpus", "lines", "intent", "slots", "OOD acted on", "asked", "p50 ms", "p95 ms",
-         "p95 1st run"],
+        ["corpus", "lines", "intent", "slots", "OOD refused", "OOD acted on", "asked", "p50 ms",
+         "p95 ms", "p95 1st run"],
         [
             [name, r["lines"], r["intent_accuracy"], r["slot_exact_match"],
-             r["out_of_domain_acted_on"], r["asked_rate"], r["p50_ms"], r["p95_ms"],
-             r["p95_first_run_ms"]]
+             r["out_of_domain_refused"], r["out_of_domain_acted_on"], r["asked_rate"],
+             r["p50_ms"], r["p95_ms"], r["p95_first_run_ms"]]
             for name, r in report.items()
         ],
     )  # fmt: skip

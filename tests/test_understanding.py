@@ -359,3 +359,17 @@ def test_english_words_the_robot_has_no_use_for_are_not_typos_of_its_own() -> No
     assert read("so the reading desk were called the book nook").request.corrected is None
     assert read("happy new year").request.corrected is None
     assert read("wehre is teh cup", things=THINGS).request.corrected == "where is the cup"
+
+
+def test_the_benchmark_counts_out_of_domain_lines_refused_and_acted_on() -> None:
+    """Two lines labelled out of domain: one the robot turns away, one it would act on (a
+    plain 'what do you see', labelled so on purpose): half refused, half acted on."""
+    lines = [
+        {"text": "tell me a joke", "intent": "out_of_domain", "slots": {}},
+        {"text": "what do you see", "intent": "out_of_domain", "slots": {}},
+        {"text": "what do you see", "intent": "describe", "slots": {}},
+    ]
+    figures = evaluate(lines, names=[]).summary()
+    assert figures["out_of_domain_refused"] == 0.5
+    assert figures["out_of_domain_acted_on"] == 0.5
+    assert figures["intent_accuracy"] == pytest.approx(2 / 3)
