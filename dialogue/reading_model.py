@@ -349,20 +349,19 @@ def _inner_slip(word: str, other: str) -> bool:
 
 def warm_up() -> threading.Thread:
     """Build the model and the templates on a background thread while the person reads the
-    first prompt, so that neither the prompt nor (usually) the first utterance waits."""
-    from scenechat.dialogue.slot_reading import templates  # noqa: PLC0415 - same layer, later
+    first prompt, so that neither the prompt nor (usually) the first utterance waits; then
+    compile the templates' expressions, which an utterance does not wait for."""
+    from scenechat.dialogue.slot_reading import compile_all, templates  # noqa: PLC0415
 
-    worker = threading.Thread(
-        target=lambda: (
-            model(),
-            linear(),
-            intent_score("x", "teach"),
-            language(),
-            other_words(),
-            templates(),
-        ),
-        name="scenechat-language",
-        daemon=True,
-    )
+    def build() -> None:
+        model()
+        linear()
+        intent_score("x", "teach")
+        language()
+        other_words()
+        templates()
+        compile_all()
+
+    worker = threading.Thread(target=build, name="scenechat-language", daemon=True)
     worker.start()
     return worker

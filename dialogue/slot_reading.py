@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 import threading
+import time
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -127,10 +128,21 @@ TRAILING_PHRASES = (
 @dataclass(frozen=True, slots=True)
 class Template:
     form: Form
-    pattern: re.Pattern[str]
+    source: str
+    """The regular expression, compiled the first time an utterance has all the `needs`: of
+    8,000 templates a conversation tries a few hundred, so the rest are never compiled."""
     literal_words: int
     needs: frozenset[str]
     """Its own words: a template is tried only on an utterance that has them all."""
+
+    @property
+    def pattern(self) -> re.Pattern[str]:
+        return _regex(self.source)
+
+
+@cache
+def _regex(source: str) -> re.Pattern[str]:
+    return re.compile(source)
 
 
 @dataclass(frozen=True, slots=True)
@@ -162,7 +174,9 @@ def _article(word: str, *, strict: bool) -> str:
     return "(?:" + "|".join(re.escape(a) for a in kind) + ") "
 
 
-def _template(form: Form, marked: str) -> Template | None:
+def _template_source(form: Form, marked: str) -> tuple[str, int, frozenset[str]] | None:
+    """An example's template as regular-expression source, with its number of own words and
+    those words (compiled only once per distinct source: many examples share one)."""
     strict = form.intent in STRICT_ARTICLES
     pieces: list[str] = [r"(?:.+? )?"]  # anything before: greetings, "could you", ...
     literal = 0
@@ -199,7 +213,7 @@ def _template(form: Form, marked: str) -> Template | None:
         return None  # neither a word of its own nor a slot ("please", "?"): it matches anything
     if form.intent in TAIL_INTENTS and not ends_free:
         pieces.append(rf"(?P<{TAIL}>(?:\S+ ){{1,{MAX_TAIL_WORDS}}})?")
-    return Template(form, re.compile("".join(pieces)), literal, frozenset(needs))
+    return "".join(pieces), literal, frozenset(needs)
 
 
 _COMPILING = threading.Lock()
@@ -209,6 +223,22 @@ def templates() -> dict[str, IntentTemplates]:
     """Every intent's templates, the most specific first (compiled once, by one thread)."""
     with _COMPILING:
         return _compiled()
+
+
+def compile_all() -> None:
+    """Compile every template's expression ahead of need (the warm-up thread does this once
+    the reader can answer: an utterance typed meanwhile compiles the few it needs itself).
+    It pauses every few templates, so that the conversation's own thread (and rerun's import)
+    are never kept waiting for the interpreter lock by this work nobody waits for."""
+    for known in templates().values():
+        for k, template in enumerate(known.ordered):
+            _regex(template.source)
+            if k % COMPILED_BETWEEN_PAUSES == 0:
+                time.sleep(COMPILE_PAUSE_S)
+
+
+COMPILED_BETWEEN_PAUSES = 10
+COMPILE_PAUSE_S = 0.002
 
 
 @dataclass(frozen=True, slots=True)
@@ -244,12 +274,13 @@ def _indexed(ordered: list[Template]) -> IntentTemplates:
 
 @cache
 def _compiled() -> dict[str, IntentTemplates]:
-    found: dict[str, Template] = {}
+    found: dict[tuple[str, str], Template] = {}
     for form in forms():
         for example in form.examples:
-            made = _template(form, example.marked)
-            if made is not None:
-                found.setdefault(f"{form.id}:{made.pattern.pattern}", made)
+            source = _template_source(form, example.marked)
+            if source is not None and (form.id, source[0]) not in found:
+                pattern, literal, needs = source
+                found[(form.id, pattern)] = Template(form, pattern, literal, needs)
     by_intent: dict[str, list[Template]] = {}
     for made in sorted(found.values(), key=lambda t: -t.literal_words):
         by_intent.setdefault(made.form.intent, []).append(made)

@@ -373,3 +373,26 @@ def test_the_benchmark_counts_out_of_domain_lines_refused_and_acted_on() -> None
     assert figures["out_of_domain_refused"] == 0.5
     assert figures["out_of_domain_acted_on"] == 0.5
     assert figures["intent_accuracy"] == pytest.approx(2 / 3)
+
+
+_COMPILED_FOR_ONE = """
+from scenechat.dialogue import slot_reading
+from scenechat.dialogue.understanding import read
+assert read("forget the cafe", names=["cafe"]).request.name == "cafe"
+compiled = slot_reading._regex.cache_info().currsize
+known = sum(len(t.ordered) for t in slot_reading.templates().values())
+slot_reading.compile_all()
+print(compiled, known, slot_reading._regex.cache_info().currsize)
+"""
+
+
+def test_an_utterance_compiles_only_the_templates_it_could_match() -> None:
+    """Compiling all 8,000 templates took a second before the first answer; one utterance
+    needs a few of them, and the warm-up compiles the rest without making anyone wait."""
+    out = subprocess.run(
+        [sys.executable, "-c", _COMPILED_FOR_ONE],
+        capture_output=True, text=True, check=True, timeout=120,
+    ).stdout  # fmt: skip
+    compiled, known, after_all = (int(n) for n in out.split())
+    assert 0 < compiled < known / 20
+    assert after_all >= known - 10  # a few templates of two forms share one expression
