@@ -17,7 +17,8 @@ from typing import Any
 from scenechat.dialogue.language import Form, forms
 from scenechat.dialogue.reading_model import Names
 from scenechat.dialogue.request import Intent
-from scenechat.dialogue.slot_reading import ARTICLES, DEMONSTRATIVES, SlotReading, trimmed
+from scenechat.dialogue.slot_reading import SlotReading, trimmed
+from scenechat.dialogue.slot_templates import ARTICLES, DEMONSTRATIVES
 from scenechat.dialogue.wording import Wording, words_of
 
 

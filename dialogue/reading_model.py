@@ -21,7 +21,7 @@ from scenechat.dialogue import linear_model, weights_cache
 from scenechat.dialogue.intent_model import IntentModel, Scores
 from scenechat.dialogue.language import FREE_SLOTS, Example, forms, language_text, things
 from scenechat.dialogue.request import Intent
-from scenechat.dialogue.slot_reading import ARTICLES
+from scenechat.dialogue.slot_templates import ARTICLES
 from scenechat.dialogue.slot_values import DIRECTIONS, NUMBERS
 from scenechat.dialogue.wording import Wording, words_of
 from scenechat.grounding.referring import RELATION_PHRASES
@@ -351,7 +351,7 @@ def warm_up() -> threading.Thread:
     """Build the model and the templates on a background thread while the person reads the
     first prompt, so that neither the prompt nor (usually) the first utterance waits; then
     compile the templates' expressions, which an utterance does not wait for."""
-    from scenechat.dialogue.slot_reading import compile_all, templates  # noqa: PLC0415
+    from scenechat.dialogue.slot_templates import compile_all, templates  # noqa: PLC0415
 
     def build() -> None:
         model()

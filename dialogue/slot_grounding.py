@@ -23,7 +23,8 @@ from scenechat.dialogue.name_grounding import (
 )
 from scenechat.dialogue.reading_model import Names
 from scenechat.dialogue.request import Intent
-from scenechat.dialogue.slot_reading import ARTICLES, DEMONSTRATIVES, SlotReading
+from scenechat.dialogue.slot_reading import SlotReading
+from scenechat.dialogue.slot_templates import ARTICLES, DEMONSTRATIVES
 from scenechat.dialogue.wording import Wording, is_slip
 
 

@@ -1,40 +1,35 @@
-"""Reading slots: the language's examples, slots cut out, matched against an utterance.
+"""Reading slots: the language's examples as templates (slot_templates.py) matched against an
+utterance.
 
-"forget the [cafe](name)" becomes the template `forget (the) {name}`: articles optional,
-anything before it allowed ("ok robot, could you forget the cafe"). The template that matches
-with the most of its own words wins; free slots (names, object phrases) are then cut from the
-typed text, without the articles and fillers at their ends, and the others (places,
-directions, numbers) are read as their vocabulary's values.
+Anything before a template is allowed ("ok robot, could you forget the cafe"). The template
+that matches with the most of its own words wins; free slots (names, object phrases) are then
+cut from the typed text, without the articles and fillers at their ends, and the others
+(places, directions, numbers) are read as their vocabulary's values.
 """
 
 from __future__ import annotations
 
 import re
-import threading
-import time
-from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import cache
 from typing import Any
 
-from scenechat.dialogue.language import FREE_SLOTS, Form, forms, things
-from scenechat.dialogue.slot_values import SLOT_PATTERNS, word_slot
-from scenechat.dialogue.wording import Wording, words_of
+from scenechat.dialogue.language import FREE_SLOTS, Form, things
+from scenechat.dialogue.slot_templates import (
+    ARTICLES,
+    DEMONSTRATIVES,
+    TAIL,
+    Template,
+    templates,
+)
+from scenechat.dialogue.slot_values import word_slot
+from scenechat.dialogue.wording import Wording
 
-ARTICLES = frozenset({"a", "an", "the", "my", "our", "your"})
-"""Words a template takes any of in their place ("this is a desk", "this is the desk")."""
-DEMONSTRATIVES = frozenset({"this", "that", "these", "those"})
-"""Never the first word of a name or object phrase, but words of their own in a template:
-"this is a desk" is not "is a desk"."""
 EDGE_FILLERS = frozenset(
     {"please", "thanks", "now", "again", "then", "robot", "ok", "so", "just", "one", "ones"}
 )
 """Words that are never the first or last word of a name or an object phrase."""
 OBJECT_SLOTS = frozenset({"object", "landmark"})
-TAIL = "tail"
-TAIL_INTENTS = frozenset({"edit"})
-MAX_TAIL_WORDS = 3
 TAIL_COST = 0.5
 """An edit may end in a few words its template does not have ("move C right again", "shift
 C2 back a little bit"); each costs the template this much of its fit."""
@@ -126,26 +121,6 @@ TRAILING_PHRASES = (
 
 
 @dataclass(frozen=True, slots=True)
-class Template:
-    form: Form
-    source: str
-    """The regular expression, compiled the first time an utterance has all the `needs`: of
-    8,000 templates a conversation tries a few hundred, so the rest are never compiled."""
-    literal_words: int
-    needs: frozenset[str]
-    """Its own words: a template is tried only on an utterance that has them all."""
-
-    @property
-    def pattern(self) -> re.Pattern[str]:
-        return _regex(self.source)
-
-
-@cache
-def _regex(source: str) -> re.Pattern[str]:
-    return re.compile(source)
-
-
-@dataclass(frozen=True, slots=True)
 class SlotReading:
     """What a template read: the form, its slots, and how much of the utterance it explained."""
 
@@ -156,135 +131,6 @@ class SlotReading:
     """Its own words, less the language's words its free slots swallowed: the best fit wins."""
     slot_words: frozenset[int] = frozenset()
     """The utterance's words (by index) inside names and object phrases: never corrected."""
-
-
-INDEFINITE = ("a", "an", "another", "some", "one more")
-DEFINITE = ("the", "my", "our", "your", "this", "that", "these", "those")
-_ANY_ARTICLE = r"(?:(?:a|an|the|my|our|your) )?"
-_NO_ARTICLE = "(?!(?:" + "|".join((*INDEFINITE, *DEFINITE)) + ") )"
-STRICT_ARTICLES = frozenset({"edit"})
-"""Intents whose articles mean something: "put a cup on B" adds one, "put the cup on B"
-moves the one there. Elsewhere any article stands for any other."""
-
-
-def _article(word: str, *, strict: bool) -> str:
-    if not strict:
-        return _ANY_ARTICLE
-    kind = INDEFINITE if word in INDEFINITE else DEFINITE
-    return "(?:" + "|".join(re.escape(a) for a in kind) + ") "
-
-
-def _template_source(form: Form, marked: str) -> tuple[str, int, frozenset[str]] | None:
-    """An example's template as regular-expression source, with its number of own words and
-    those words (compiled only once per distinct source: many examples share one)."""
-    strict = form.intent in STRICT_ARTICLES
-    pieces: list[str] = [r"(?:.+? )?"]  # anything before: greetings, "could you", ...
-    literal = 0
-    needs: set[str] = set()
-    seen: set[str] = set()
-    ends_free = False
-    for chunk in re.split(r"(\[[^\]]+\]\([a-z_]+\))", marked):
-        slot = re.fullmatch(r"\[[^\]]+\]\((?P<slot>[a-z_]+)\)", chunk)
-        if slot is not None:
-            name = slot["slot"]
-            if name in seen:
-                return None
-            seen.add(name)
-            body = SLOT_PATTERNS.get(name, r".+?")
-            guard = _NO_ARTICLE if strict and name in FREE_SLOTS else ""
-            if not strict and name in FREE_SLOTS and pieces[-1] != _ANY_ARTICLE:
-                guard = _ANY_ARTICLE  # "call the study corner ...": never part of the name
-            pieces.append(rf"{guard}(?P<{name}>{body}) ")
-            ends_free = name in FREE_SLOTS
-            continue
-        for word in words_of(chunk, language=frozenset(), fix=False).words:
-            if (
-                word.text in ARTICLES
-                or word.text in INDEFINITE
-                or (strict and word.text in DEMONSTRATIVES)
-            ):
-                pieces.append(_article(word.text, strict=strict))
-            elif word.text != "please":
-                pieces.append(re.escape(word.text) + " ")
-                literal += 1
-                needs.add(word.text)
-                ends_free = False
-    if literal == 0 and not seen:
-        return None  # neither a word of its own nor a slot ("please", "?"): it matches anything
-    if form.intent in TAIL_INTENTS and not ends_free:
-        pieces.append(rf"(?P<{TAIL}>(?:\S+ ){{1,{MAX_TAIL_WORDS}}})?")
-    return "".join(pieces), literal, frozenset(needs)
-
-
-_COMPILING = threading.Lock()
-
-
-def templates() -> dict[str, IntentTemplates]:
-    """Every intent's templates, the most specific first (compiled once, by one thread)."""
-    with _COMPILING:
-        return _compiled()
-
-
-def compile_all() -> None:
-    """Compile every template's expression ahead of need (the warm-up thread does this once
-    the reader can answer: an utterance typed meanwhile compiles the few it needs itself).
-    It pauses every few templates, so that the conversation's own thread (and rerun's import)
-    are never kept waiting for the interpreter lock by this work nobody waits for."""
-    for known in templates().values():
-        for k, template in enumerate(known.ordered):
-            _regex(template.source)
-            if k % COMPILED_BETWEEN_PAUSES == 0:
-                time.sleep(COMPILE_PAUSE_S)
-
-
-COMPILED_BETWEEN_PAUSES = 10
-COMPILE_PAUSE_S = 0.002
-
-
-@dataclass(frozen=True, slots=True)
-class IntentTemplates:
-    """One intent's templates, most specific first, indexed by the rarest word each needs:
-    an utterance is tried against the few whose key word it has, not against them all."""
-
-    ordered: tuple[Template, ...]
-    by_word: Mapping[str, tuple[int, ...]]
-    keyless: tuple[int, ...]
-
-    def candidates(self, present: frozenset[str]) -> list[Template]:
-        picks = set(self.keyless)
-        for word in present:
-            picks.update(self.by_word.get(word, ()))
-        return [self.ordered[k] for k in sorted(picks)]
-
-
-def _indexed(ordered: list[Template]) -> IntentTemplates:
-    frequency = Counter(word for made in ordered for word in made.needs)
-    by_word: dict[str, list[int]] = {}
-    keyless = []
-    for k, made in enumerate(ordered):
-        if made.needs:
-            key = min(made.needs, key=lambda word: (frequency[word], word))
-            by_word.setdefault(key, []).append(k)
-        else:
-            keyless.append(k)
-    return IntentTemplates(
-        tuple(ordered), {w: tuple(ks) for w, ks in by_word.items()}, tuple(keyless)
-    )
-
-
-@cache
-def _compiled() -> dict[str, IntentTemplates]:
-    found: dict[tuple[str, str], Template] = {}
-    for form in forms():
-        for example in form.examples:
-            source = _template_source(form, example.marked)
-            if source is not None and (form.id, source[0]) not in found:
-                pattern, literal, needs = source
-                found[(form.id, pattern)] = Template(form, pattern, literal, needs)
-    by_intent: dict[str, list[Template]] = {}
-    for made in sorted(found.values(), key=lambda t: -t.literal_words):
-        by_intent.setdefault(made.form.intent, []).append(made)
-    return {intent: _indexed(made) for intent, made in by_intent.items()}
 
 
 def read_slots(

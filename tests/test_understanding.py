@@ -376,13 +376,13 @@ def test_the_benchmark_counts_out_of_domain_lines_refused_and_acted_on() -> None
 
 
 _COMPILED_FOR_ONE = """
-from scenechat.dialogue import slot_reading
+from scenechat.dialogue import slot_templates
 from scenechat.dialogue.understanding import read
 assert read("forget the cafe", names=["cafe"]).request.name == "cafe"
-compiled = slot_reading._regex.cache_info().currsize
-known = sum(len(t.ordered) for t in slot_reading.templates().values())
-slot_reading.compile_all()
-print(compiled, known, slot_reading._regex.cache_info().currsize)
+compiled = slot_templates._regex.cache_info().currsize
+known = sum(len(t.ordered) for t in slot_templates.templates().values())
+slot_templates.compile_all()
+print(compiled, known, slot_templates._regex.cache_info().currsize)
 """
 
 
