@@ -12,7 +12,6 @@ from __future__ import annotations
 
 from collections.abc import Collection
 from dataclasses import replace
-from typing import Any
 
 from scenechat.dialogue.language import Form, forms
 from scenechat.dialogue.reading_model import Names
@@ -59,9 +58,8 @@ def renamed_apart(
     for k in range(len(words) - 1, 0, -1):
         if " ".join(words[:k]) in known.folded:
             rest = clean_name(" ".join(typed[k:]).lstrip("-=>: ")).split(" ")
-            while len(rest) > 1 and rest[0].casefold() in ARTICLES | DEMONSTRATIVES:
-                rest = rest[1:]  # "call the tea corner the tea nook": not "the tea nook"
-            new = " ".join(rest)
+            # "call the tea corner the tea nook": not "the tea nook"
+            new = " ".join(_without_leading(rest, ARTICLES | DEMONSTRATIVES))
             slots = {**reading.slots, "name": " ".join(typed[:k]), "new_name": new}
             return {**slot_readings, "rename": replace(reading, slots=slots)}
     return slot_readings
@@ -77,17 +75,37 @@ NAMES_SAID_FORMS: dict[Intent, tuple[str, str]] = {
 """Intents whose slots are learned names, and the form a reading of one and of two is."""
 
 
+Spans = list[tuple[int, int]]
+"""Where whole learned names stand in an utterance: (first, last) word, in order."""
+
+
+def learned_spans(wording: Wording, known: Names) -> Spans:
+    """Where whole learned names stand in the utterance, longest first at each place, not
+    overlapping (found once per utterance; the steps below share them)."""
+    words = [w.text for w in wording.words]
+    spans, i = [], 0
+    while i < len(words):
+        length = known.longest_at(words, i)
+        if not length:
+            i += 1
+            continue
+        spans.append((i, i + length - 1))
+        i += length
+    return spans
+
+
 def snapped_to_names(
     slot_readings: dict[str, SlotReading],
     wording: Wording,
     known: Names,
     *,
+    spans: Spans,
     about: Collection[Intent],
 ) -> dict[str, SlotReading]:
     """Readings about learned scenes whose name phrase is not a learned name but holds one the
     utterance says, or is part of one, with that name: a template cut "tea room basically the"
     or "desk" (of "zen desk rename to calm desk") where the person said a learned name."""
-    said_names = [wording.span(first, last) for first, last in _learned_spans(wording, known)]
+    said_names = [wording.span(first, last) for first, last in spans]
     if not said_names:
         return slot_readings
     mended = dict(slot_readings)
@@ -147,10 +165,8 @@ def _after_lead_in(said: str, language: frozenset[str]) -> str:
     for k in range(min(len(words) - 1, MAX_LEAD_IN), 0, -1):
         leads = folded[k - 1] in LEAD_INS or (k > 1 and folded[k - 1] in LEAD_IN_VERBS)
         if leads and all(_of_language(w, language) for w in folded[:k]):
-            rest = clean_name(" ".join(words[k:]))
-            while len(rest.split(" ")) > 1 and rest.split(" ")[0].casefold() in ARTICLES:
-                rest = rest.split(" ", 1)[1]
-            return rest
+            rest = clean_name(" ".join(words[k:])).split(" ")
+            return " ".join(_without_leading(rest, ARTICLES))
     return said
 
 
@@ -166,18 +182,15 @@ def _of_language(typed: str, language: frozenset[str]) -> bool:
 def with_names_said(
     slot_readings: dict[str, SlotReading],
     wording: Wording,
-    known: Names,
     *,
+    spans: Spans,
     intents: Collection[Intent],
 ) -> dict[str, SlotReading]:
     """For likely intents about learned scenes that no template could read, the learned names
     the utterance says, in order: "I wonder how close this is to the library" compares with
     the library however the question was put. A name is a name only as a whole learned name."""
     wanted = [i for i in intents if i in NAMES_SAID_FORMS and i not in slot_readings]
-    if not wanted:
-        return slot_readings
-    spans = _learned_spans(wording, known)
-    if not spans or len(spans) > 2:
+    if not wanted or not spans or len(spans) > 2:
         return slot_readings
     mended = dict(slot_readings)
     for intent in wanted:
@@ -198,15 +211,14 @@ RENAMED_TO = frozenset({"to", "as", "called", "named", "into"})
 def renamed_after_name(
     slot_readings: dict[str, SlotReading],
     wording: Wording,
-    known: Names,
     *,
+    spans: Spans,
     intents: Collection[Intent],
 ) -> dict[str, SlotReading]:
     """A likely rename no template read, of the one learned name it says, to what follows the
     first of `RENAMED_TO` after it: "I'd rather the reading corner were called the book nook"."""
     if "rename" not in intents or "rename" in slot_readings:
         return slot_readings
-    spans = _learned_spans(wording, known)
     form = _form("rename")
     if len(spans) != 1 or form is None:
         return slot_readings
@@ -224,29 +236,11 @@ def renamed_after_name(
     return {**slot_readings, "rename": reading}
 
 
-def _learned_spans(wording: Wording, known: Names) -> list[tuple[int, int]]:
-    """Where whole learned names stand in the utterance (first and last word), longest first
-    at each place, not overlapping (the last utterance's are kept: two steps ask)."""
-    if _LAST_SPANS[0] is not wording or _LAST_SPANS[1] is not known:
-        _LAST_SPANS[:] = [wording, known, _spans(wording, known)]
-    spans: list[tuple[int, int]] = _LAST_SPANS[2]
-    return spans
-
-
-_LAST_SPANS: list[Any] = [None, None, []]
-
-
-def _spans(wording: Wording, known: Names) -> list[tuple[int, int]]:
-    words = [w.text for w in wording.words]
-    spans, i = [], 0
-    while i < len(words):
-        length = known.longest_at(words, i)
-        if not length:
-            i += 1
-            continue
-        spans.append((i, i + length - 1))
-        i += length
-    return spans
+def _without_leading(words: list[str], drop: frozenset[str]) -> list[str]:
+    """`words` without the `drop` words they begin with, never all of them."""
+    while len(words) > 1 and words[0].casefold() in drop:
+        words = words[1:]
+    return words
 
 
 def _form(form_id: str) -> Form | None:

@@ -67,6 +67,11 @@ def features_text(counts: Sequence[tuple[str, float]]) -> str:
     return ", ".join(cut(said, FEATURES_SHOWN, more="and {} more"))
 
 
+def table_features_text(counts: Sequence[tuple[str, float]]) -> str:
+    """What a table gives, as `features_text` says it, or "no features"."""
+    return features_text(counts) or "no features"
+
+
 def class_text(scene_class: Mapping[str, Shoulder]) -> str:
     """`hasBookRight >= 0.80 and hasCupRight >= 0.50`: what a class asks for in full."""
     return joined([f"{f} >= {degree_text(s.upper)}" for f, s in scene_class.items()])

@@ -138,7 +138,7 @@ def undo(ctx: Context, utterance: str, _: Request) -> Turn:
     """The last change taken back: an edit of the demo table when it came after the last
     change to memory ("remove B", "oops, undo that" puts B back), else that change."""
     if ctx.undo_edit():
-        features = replies.features_text(list(ctx.individual.items())) or "no features"
+        features = replies.table_features_text(list(ctx.individual.items()))
         reply = f"I put the table back as it was before that edit. It gives {features}."
         return ctx.turn(utterance, "undo", reply, scene=ctx.individual)
     undone = ctx.memory.undo()  # returns only once committed

@@ -16,6 +16,7 @@ from dataclasses import replace
 from scenechat.dialogue.name_grounding import (
     after_lead_ins,
     ending_in_names,
+    learned_spans,
     renamed_after_name,
     renamed_apart,
     snapped_to_names,
@@ -45,9 +46,10 @@ def grounded(
     readings = objects_cut_to_things(readings, things=things, language=language)
     readings = this_table_compared(readings, known)
     readings = after_lead_ins(readings, known, language=language)
-    readings = snapped_to_names(readings, wording, known, about=about)
-    readings = with_names_said(readings, wording, known, intents=likely)
-    return renamed_after_name(readings, wording, known, intents=likely)
+    spans = learned_spans(wording, known)
+    readings = snapped_to_names(readings, wording, known, spans=spans, about=about)
+    readings = with_names_said(readings, wording, spans=spans, intents=likely)
+    return renamed_after_name(readings, wording, spans=spans, intents=likely)
 
 
 THIS_TABLE = frozenset(
@@ -136,8 +138,7 @@ def names_a_thing(*phrases: str | None, things: frozenset[str]) -> bool:
     said = " ".join(p for p in phrases if p).casefold().split()
     return (
         not said
-        or bool(set(said) & (things | STAND_INS))
-        or any(_OBJECT_ID.fullmatch(word) for word in said)
+        or any(_names_thing(word, things) for word in said)
         or any(len(word) > 2 and _misspelt_thing(word, things) for word in said)
     )
 

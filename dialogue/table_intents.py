@@ -122,7 +122,7 @@ def edit(ctx: Context, utterance: str, request: Request) -> Turn:
 def _show(ctx: Context, utterance: str, request: Request) -> Turn:
     scene = f"S{request.scene_number or 1}"
     ctx.edit_frame(demo_frame(scene))
-    features = replies.features_text(list(ctx.individual.items())) or "no features"
+    features = replies.table_features_text(list(ctx.individual.items()))
     reply = f"The demo table now shows the paper's scene {scene}: {features}."
     return ctx.turn(utterance, "edit", reply, scene=ctx.individual)
 
@@ -199,7 +199,7 @@ def _remove(ctx: Context, utterance: str, request: Request) -> Turn:
 
 
 def _edited(ctx: Context, utterance: str, done: str) -> Turn:
-    features = replies.features_text(list(ctx.individual.items())) or "no features"
+    features = replies.table_features_text(list(ctx.individual.items()))
     reply = f"{done} The table now gives {features}."
     return ctx.turn(utterance, "edit", reply, scene=ctx.individual)
 
