@@ -26,10 +26,10 @@ from pathlib import Path
 from typing import Any
 
 from bench.timing import percentile, print_table
-from scenechat.dialogue.intent_model import _word_features
-from scenechat.dialogue.reading_model import name_index, warm_up
-from scenechat.dialogue.understanding import ASK_BELOW, Reading, read, refused
 from scenechat.grounding import DEFAULT_SYNONYMS
+from scenechat.language.intent_model import _word_features
+from scenechat.language.reading_model import name_index, warm_up
+from scenechat.language.understanding import ASK_BELOW, Reading, read, refused
 
 CORPUS = Path(__file__).resolve().parent.parent / "tests" / "data" / "understanding"
 TABLE_THINGS = ("b", "c", "d", "c2", "book", "books", "cup", "cups", *DEFAULT_SYNONYMS)

@@ -7,10 +7,10 @@ The public surface: `DialogueManager` (one utterance in, one `Turn` out), `under
 
 from scenechat.dialogue.errors import DialogueError, ScriptError
 from scenechat.dialogue.manager import DialogueManager
-from scenechat.dialogue.request import Request
 from scenechat.dialogue.script import ScriptResult, parse_script, play, read_script
 from scenechat.dialogue.turn import Match, Subsumption, Turn, TurnEvent
-from scenechat.dialogue.understanding import understand
+from scenechat.language.request import Request
+from scenechat.language.understanding import understand
 
 __all__ = [
     "DialogueError",

@@ -21,10 +21,10 @@ from scenechat.dialogue.questions import (
     ConfirmWiden,
     Question,
 )
-from scenechat.dialogue.request import Request
 from scenechat.dialogue.scene_intents import forget, teach_as, widen
 from scenechat.dialogue.turn import Turn
-from scenechat.dialogue.understanding import ASK_BELOW, bare_name
+from scenechat.language.request import Request
+from scenechat.language.understanding import ASK_BELOW, bare_name
 
 
 def answer_question(

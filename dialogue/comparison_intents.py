@@ -9,9 +9,9 @@ from scenechat.dialogue import replies
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.explanations import explanation, what_is_missing
 from scenechat.dialogue.names import match_name
-from scenechat.dialogue.request import Request
 from scenechat.dialogue.scene_intents import unknown_name_reply
 from scenechat.dialogue.turn import Subsumption, Turn
+from scenechat.language.request import Request
 from scenechat.reasoner import lacking_counts
 
 

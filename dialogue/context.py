@@ -13,13 +13,16 @@ import numpy as np
 import numpy.typing as npt
 
 from scenechat.dialogue.questions import Question
-from scenechat.dialogue.request import Request
 from scenechat.dialogue.turn import Match, Subsumption, Turn
 from scenechat.grounding import Frame, GroundedScene, ground
+from scenechat.grounding.referring import Mention
+from scenechat.language.request import Request
 from scenechat.memory import SceneMemory
 from scenechat.reasoner import ClassTable, SceneIndividual, ranked, recognition_degrees
 
 FloatArray = npt.NDArray[np.float64]
+MAX_MENTIONED = 8
+"""How many recently named objects pronouns may point back at."""
 MAX_UNDO = 50
 """How many changes (edits of the demo table, changes to memory) "undo" keeps in order."""
 
@@ -48,6 +51,11 @@ class Context:
         """What the robot asked and waits to have answered (at most one thing)."""
         self.topic: str | None = None
         """The learned scene the last answer was about: what "why?" explains."""
+        self.mentioned: list[Mention] = []
+        """Object ids the conversation named, most recent first: what "it", "that one" and
+        "the other book" point back at."""
+        self.just_taught: str | None = None
+        """The name the previous turn taught, while "no, call it X" can still correct it."""
         self.chosen: tuple[str, str] | None = None
         """(phrase, object id) while a "which one?" answer replays the original utterance."""
         self._recognised: tuple[ClassTable, GroundedScene, FloatArray] | None = None
@@ -55,6 +63,7 @@ class Context:
         """What "undo" takes back, last first: the table before an edit of it, or None for a
         change to memory (memory.undo() knows what that was)."""
         self._seen_version = memory.version
+        self._first_version = memory.version
 
     def set_frame(self, frame: Frame) -> None:
         """New percepts (already validated): edits made before are no longer undone."""
@@ -90,6 +99,20 @@ class Context:
         self._changes.extend([None] * max(0, min(changed, MAX_UNDO)))
         del self._changes[:-MAX_UNDO]
         self._seen_version = self.memory.version
+
+    def mention(self, *object_ids: str) -> None:
+        """Objects this turn named or answered about: one id, or the ids of a plural together
+        ("them" after "where are the books?"), the most recent first."""
+        ids = tuple(dict.fromkeys(object_ids))
+        if not ids:
+            return
+        said: Mention = ids[0] if len(ids) == 1 else ids
+        self.mentioned = [said, *(m for m in self.mentioned if m != said)][:MAX_MENTIONED]
+
+    def changed_here(self) -> bool:
+        """Whether this conversation changed the table or the memory (what "undo" may take
+        back without asking: a change made before it began is asked about first)."""
+        return bool(self._changes) or self.memory.version != self._first_version
 
     def ask(self, question: Question) -> None:
         self.question = question
@@ -134,6 +157,7 @@ class Context:
         scenes: tuple[str, ...] | None = None,
         hierarchy: Sequence[Subsumption] | None = None,
         error: str | None = None,
+        objects: Sequence[str] | None = None,
     ) -> Turn:
         """This turn's answer, in the shape the JSON output prints."""
         return Turn(
@@ -148,4 +172,5 @@ class Context:
             scenes=scenes,
             hierarchy=hierarchy,
             error=error,
+            objects=tuple(objects) if objects is not None else None,
         )

@@ -19,15 +19,26 @@ from collections.abc import Callable, Mapping
 from dataclasses import replace
 from typing import Final
 
-from scenechat.dialogue import comparison_intents, replies, scene_intents, table_intents
+from scenechat.dialogue import (
+    comparison_intents,
+    correction_intents,
+    edit_intents,
+    replies,
+    scene_intents,
+    table_intents,
+)
 from scenechat.dialogue.answers import answer_question
+from scenechat.dialogue.caution import should_ask
 from scenechat.dialogue.context import Context
-from scenechat.dialogue.language import help_text
+from scenechat.dialogue.correction_intents import as_correction
 from scenechat.dialogue.questions import ChooseReading, ConfirmReading, ConfirmRequest
 from scenechat.dialogue.readings import what_it_would_do
-from scenechat.dialogue.request import Intent, Request
 from scenechat.dialogue.turn import Turn, TurnEvent
-from scenechat.dialogue.understanding import (
+from scenechat.grounding import DEFAULT_SYNONYMS, Frame, GroundedScene, demo_frame, ground
+from scenechat.language.description import help_text
+from scenechat.language.description import things as object_words
+from scenechat.language.request import Intent, Request
+from scenechat.language.understanding import (
     ASK_BELOW,
     CLOSE_READINGS,
     CONFIRM_BELOW,
@@ -37,7 +48,6 @@ from scenechat.dialogue.understanding import (
     complete,
     read,
 )
-from scenechat.grounding import DEFAULT_SYNONYMS, Frame, GroundedScene, demo_frame, ground
 from scenechat.memory import SceneMemory
 from scenechat.reasoner import Hierarchy, ScenechatError
 
@@ -82,7 +92,11 @@ HANDLERS: Final[Mapping[Intent, Handler]] = {
     "explain": comparison_intents.explain,
     "describe": table_intents.describe,
     "locate": table_intents.locate,
-    "edit": table_intents.edit,
+    "check": table_intents.check,
+    "edit": edit_intents.edit,
+    "correct": correction_intents.correct,
+    "deny": correction_intents.deny,
+    "confidence": correction_intents.confidence,
     "help": _help,
     "quit": _quit,
     "yes": _nothing_asked,
@@ -114,7 +128,12 @@ def _unclear(ctx: Context, utterance: str, reading: Reading) -> Turn | None:
         return ctx.turn(
             utterance, "clarify", f"Did you mean \u201c{request.corrected}\u201d? (yes/no)"
         )
-    if request.intent in MEMORY_CHANGING and request.confidence < CONFIRM_BELOW:
+    things = object_words() | {t.casefold() for t in _things(ctx.world, ctx.synonyms)}
+    if (
+        should_ask(utterance, request, things=things)
+        or (request.intent == "undo" and not ctx.changed_here())
+        or (request.intent in MEMORY_CHANGING and request.confidence < CONFIRM_BELOW)
+    ):
         ctx.ask(ConfirmRequest(request))
         return ctx.turn(utterance, "clarify", f"Shall I {what_it_would_do(request)}? (yes/no)")
     return None
@@ -239,7 +258,17 @@ class DialogueManager:
         return replace(turn, understood=reading.request.understood())
 
     def _answered(self, utterance: str, reading: Reading) -> Turn:
-        ctx, request = self.context, reading.request
+        """The turn, and what it taught: "no, call it X" may correct that on the next turn."""
+        turn = self._answered_now(utterance, reading)
+        taught = turn.learned if turn.intent in ("teach", "correct") else None
+        self.context.just_taught = taught
+        return turn
+
+    def _answered_now(self, utterance: str, reading: Reading) -> Turn:
+        ctx = self.context
+        request = as_correction(ctx, utterance, reading.request)
+        if request is not reading.request:  # said as a correction: no other reading to offer
+            reading = Reading(request)
         question, ctx.question = ctx.question, None
         if question is not None:
             answered = answer_question(ctx, utterance, request, question)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from scenechat.dialogue.choice import Choice
-from scenechat.dialogue.request import Request
+from scenechat.language.request import Request
 from scenechat.reasoner import SceneIndividual
 
 

@@ -6,7 +6,7 @@ short phrase for each reading; it names the slots as the person said them.
 
 from __future__ import annotations
 
-from scenechat.dialogue.request import Request
+from scenechat.language.request import Request
 
 
 def what_it_would_do(request: Request) -> str:

@@ -11,8 +11,8 @@ from scenechat.dialogue import replies
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.names import match_name
 from scenechat.dialogue.questions import AskName, ConfirmForget, ConfirmWiden
-from scenechat.dialogue.request import Request
 from scenechat.dialogue.turn import Edges, Match, Turn
+from scenechat.language.request import Request
 from scenechat.memory import UnknownSceneError, checked_name
 from scenechat.reasoner import GeneralisationError
 

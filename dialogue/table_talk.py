@@ -47,7 +47,7 @@ def location(
     `degree` is how well the object fits `phrase`; it is said when a landmark in the phrase
     ("the book left of the cup") makes it fit less than its type does.
     """
-    item = _object(world, object_id)
+    item = object_of(world, object_id)
     type_degree = item.likeliest_type()[1]
     fits = ""
     if degree < type_degree and replies.degree_text(degree) != replies.degree_text(type_degree):
@@ -101,11 +101,11 @@ def typed(item: PerceivedObject) -> str:
 
 
 def _related_text(world: GroundedScene, found: Related, landmark: str) -> str:
-    item = _object(world, found.object_id)
+    item = object_of(world, found.object_id)
     return f"{found.object_id} at {replies.degree_text(found.degree)} ({typed(item)}{landmark})"
 
 
-def _object(world: GroundedScene, object_id: str) -> PerceivedObject:
+def object_of(world: GroundedScene, object_id: str) -> PerceivedObject:
     return next(o for o in world.frame.objects if o.id == object_id)
 
 

@@ -64,6 +64,9 @@ class Turn:
     scenes: tuple[str, ...] | None = None
     hierarchy: Sequence[Subsumption] | None = None
     error: str | None = None
+    objects: tuple[str, ...] | None = None
+    """The objects the turn acted on or answered about, as the person picked them out ("the
+    left book" -> B): what a robot would point at."""
     understood: Mapping[str, Any] | None = None
     """How the utterance was read: intent, confidence and slots (INTERFACES' `understood`)."""
     internal: bool = False
@@ -89,6 +92,8 @@ class Turn:
             data["hierarchy"] = [
                 {"sub": s.sub, "sup": s.sup, "degree": s.degree} for s in self.hierarchy
             ]
+        if self.objects is not None:
+            data["objects"] = list(self.objects)
         if self.error is not None:
             data["error"] = self.error
         if self.internal:

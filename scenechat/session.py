@@ -16,7 +16,6 @@ from pathlib import Path
 
 from scenechat import paths
 from scenechat.dialogue import DialogueManager
-from scenechat.dialogue.reading_model import warm_up
 from scenechat.errors import UsageError
 from scenechat.grounding import (
     DEFAULT_DEMO_SCENE,
@@ -33,6 +32,7 @@ from scenechat.grounding.zenoh_source import (
     ZenohFrameSource,
     domain_id_from_env,
 )
+from scenechat.language.reading_model import warm_up
 from scenechat.memory import SceneMemory
 from scenechat.viz.recorder import Recorder, open_recorder
 

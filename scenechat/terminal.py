@@ -16,7 +16,7 @@ from prompt_toolkit.completion import CompleteEvent, Completer, Completion
 from prompt_toolkit.document import Document
 from prompt_toolkit.history import FileHistory, InMemoryHistory
 
-from scenechat.dialogue.language import completions
+from scenechat.language.description import completions
 
 PHRASES, TABLE_PHRASES = completions()
 """From the one description of the language: phrases after which scene names complete, and

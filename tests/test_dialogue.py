@@ -281,7 +281,7 @@ def test_why_when_nothing_fits_explains_the_closest_scene_by_what_it_lacks() -> 
 
 
 def test_every_intent_has_a_handler() -> None:
-    from scenechat.dialogue.request import INTENTS  # noqa: PLC0415
+    from scenechat.language.request import INTENTS  # noqa: PLC0415
 
     assert set(manager_module.HANDLERS) == set(INTENTS)
 

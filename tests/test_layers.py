@@ -11,16 +11,18 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-LAYERS = ("reasoner", "grounding", "memory", "dialogue", "viz", "scenechat")
+LAYERS = ("reasoner", "grounding", "memory", "language", "dialogue", "viz", "scenechat")
 MAY_IMPORT = {
     "reasoner": set(),
     "grounding": {"reasoner"},
     "memory": {"reasoner"},
-    "dialogue": {"reasoner", "grounding", "memory"},
-    "viz": {"reasoner", "grounding", "memory", "dialogue"},
-    "scenechat": {"reasoner", "grounding", "memory", "dialogue", "viz"},
+    "language": {"reasoner", "grounding"},
+    "dialogue": {"reasoner", "grounding", "memory", "language"},
+    "viz": {"reasoner", "grounding", "memory", "language", "dialogue"},
+    "scenechat": {"reasoner", "grounding", "memory", "language", "dialogue", "viz"},
 }
-"""reasoner <- grounding, memory <- dialogue <- viz <- scenechat: nothing runs back."""
+"""reasoner <- grounding, memory; grounding <- language <- dialogue <- viz <- scenechat: nothing
+runs back (the language knows nothing of the memory or the manager)."""
 
 
 def modules(layer: str) -> list[Path]:
@@ -106,7 +108,7 @@ def test_a_wheel_installs_only_the_import_name_scenechat(tmp_path: Path) -> None
     names = zipfile.ZipFile(wheel).namelist()
     top = {name.split("/")[0] for name in names if not name.split("/")[0].endswith(".dist-info")}
     assert top == {"scenechat"}
-    for layer in ("reasoner", "grounding", "memory", "dialogue", "viz"):
+    for layer in ("reasoner", "grounding", "memory", "language", "dialogue", "viz"):
         assert f"scenechat/{layer}/__init__.py" in names
     assert "scenechat/grounding/demo_tables/S1.json" in names
     assert "scenechat/py.typed" in names

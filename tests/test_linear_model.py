@@ -17,10 +17,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from scenechat.dialogue import linear_model, reading_model, weights_cache
-from scenechat.dialogue.intent_model import IntentModel
-from scenechat.dialogue.request import Intent
-from scenechat.dialogue.understanding import understand
+from scenechat.language import linear_model, reading_model, weights_cache
+from scenechat.language.intent_model import IntentModel
+from scenechat.language.request import Intent
+from scenechat.language.understanding import understand
 
 EXAMPLES: list[tuple[str, Intent]] = [
     ("call this the reading desk", "teach"),

@@ -15,13 +15,13 @@ from hypothesis import strategies as st
 
 from bench.understanding import corpus, evaluate, names_for
 from scenechat.dialogue import DialogueManager
-from scenechat.dialogue.language import completions, forms, help_text, readme_table
 from scenechat.dialogue.manager import HANDLERS
-from scenechat.dialogue.name_grounding import _after_lead_in
-from scenechat.dialogue.request import INTENTS, Request
-from scenechat.dialogue.slot_grounding import _cut_to_things, names_a_thing
-from scenechat.dialogue.understanding import CONFIRM_BELOW, read, refused
 from scenechat.grounding import demo_frame
+from scenechat.language.description import completions, forms, help_text, readme_table
+from scenechat.language.name_grounding import _after_lead_in
+from scenechat.language.request import INTENTS, Request
+from scenechat.language.slot_grounding import _cut_to_things, names_a_thing
+from scenechat.language.understanding import CONFIRM_BELOW, read, refused
 from scenechat.memory import IN_MEMORY, SceneMemory
 
 README = Path(__file__).resolve().parent.parent / "README.md"
@@ -32,7 +32,7 @@ THINGS = ["b", "c", "d", "book", "books", "cup", "cups", "mug"]
 def test_the_readme_table_is_the_language_description() -> None:
     text = README.read_text(encoding="utf-8")
     found = re.search(
-        r"<!-- generated from dialogue/language.toml.*?-->\n(.*?)\n<!-- end", text, re.S
+        r"<!-- generated from language/language.toml.*?-->\n(.*?)\n<!-- end", text, re.S
     )
     assert found is not None, "the README lost its generated table"
     assert found.group(1) == readme_table()
@@ -329,7 +329,7 @@ def test_accuracy_on_the_corpora_written_apart_does_not_fall(corpus_name: str) -
 
 _READ_LINES = """
 import json
-from scenechat.dialogue.understanding import read
+from scenechat.language.understanding import read
 lines = ["happy new year", "wehre is teh cup", "thsi is a reading nook", "forgt the cafe"]
 requests = [read(t, names=["cafe"]).request for t in lines]
 print(json.dumps([(r.intent, r.slots()) for r in requests]))
@@ -376,8 +376,8 @@ def test_the_benchmark_counts_out_of_domain_lines_refused_and_acted_on() -> None
 
 
 _COMPILED_FOR_ONE = """
-from scenechat.dialogue import slot_templates
-from scenechat.dialogue.understanding import read
+from scenechat.language import slot_templates
+from scenechat.language.understanding import read
 assert read("forget the cafe", names=["cafe"]).request.name == "cafe"
 compiled = slot_templates._regex.cache_info().currsize
 known = sum(len(t.ordered) for t in slot_templates.templates().values())

@@ -18,13 +18,12 @@ from functools import cache
 from importlib import resources
 from typing import Any, cast
 
-from scenechat.dialogue.request import INTENTS, SLOT_NAMES, Intent
+from scenechat.language.errors import LanguageSourceError
+from scenechat.language.request import INTENTS, SLOT_NAMES, Intent
 
 _MARK = re.compile(r"\[(?P<value>[^\]]+)\]\((?P<slot>[a-z_]+)\)")
 FREE_SLOTS = frozenset({"name", "other", "new_name", "object", "landmark"})
 """Slots whose words are the person's own (names, object phrases), cut from what they typed."""
-WORD_SLOTS = frozenset({"relation", "direction", "scene_number", "distance_cm", "distance_m"})
-"""Slots whose words come from a small vocabulary, read as that vocabulary's values."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -35,6 +34,9 @@ class Example:
     text: str
     slots: tuple[tuple[str, str], ...]
     marked: str
+    batch: str = ""
+    """The batch (one writer, one style) the example came from: what cross-validation leaves
+    out together."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,7 +56,7 @@ class Form:
 @cache
 def language_text() -> str:
     """language.toml as written (what a cache of things built from it is keyed by)."""
-    return resources.files("scenechat.dialogue").joinpath("language.toml").read_text("utf-8")
+    return resources.files("scenechat.language").joinpath("language.toml").read_text("utf-8")
 
 
 @cache
@@ -79,8 +81,15 @@ def things() -> frozenset[str]:
 def _form(entry: Mapping[str, Any]) -> Form:
     intent = entry["intent"]
     if intent not in INTENTS:
-        raise ValueError(f"language.toml: form {entry['id']!r} has an unknown intent {intent!r}")
-    lines = [line.strip() for line in entry.get("examples", "").splitlines()]
+        raise LanguageSourceError(
+            f"language.toml: form {entry['id']!r} has an unknown intent {intent!r}"
+        )
+    marked = [
+        (str(batch.get("name", "")), line.strip())
+        for batch in entry.get("batch", ())
+        for line in str(batch.get("examples", "")).splitlines()
+    ]
+    marked += [("", line.strip()) for line in entry.get("examples", "").splitlines()]
     return Form(
         id=entry["id"],
         intent=cast(Intent, intent),
@@ -88,17 +97,22 @@ def _form(entry: Mapping[str, Any]) -> Form:
         does=entry.get("does", ""),
         complete=tuple(entry.get("complete", ())),
         fixed=dict(entry.get("slots", {})),
-        examples=tuple(example(line) for line in lines if line and not line.startswith("#")),
+        examples=tuple(
+            example(line, batch=batch)
+            for batch, line in marked
+            if line and not line.startswith("#")
+        ),
     )
 
 
-def example(marked: str) -> Example:
+def example(marked: str, *, batch: str = "") -> Example:
     """An example from its marked text: "put a [cup](object) [on](relation) [B](landmark)"."""
     slots = tuple((m["slot"], m["value"]) for m in _MARK.finditer(marked))
     for slot, _ in slots:
         if slot not in SLOT_NAMES and slot != "distance_m":
-            raise ValueError(f"language.toml: unknown slot {slot!r} in {marked!r}")
-    return Example(text=_MARK.sub(lambda m: m["value"], marked), slots=slots, marked=marked)
+            raise LanguageSourceError(f"language.toml: unknown slot {slot!r} in {marked!r}")
+    text = _MARK.sub(lambda m: m["value"], marked)
+    return Example(text=text, slots=slots, marked=marked, batch=batch)
 
 
 def help_text() -> str:
@@ -134,7 +148,3 @@ def completions() -> tuple[tuple[str, ...], tuple[str, ...]]:
         about_objects = form.intent in ("locate", "edit")
         (table if about_objects else scene).extend(form.complete)
     return tuple(dict.fromkeys(scene)), tuple(dict.fromkeys(table))
-
-
-if __name__ == "__main__":
-    print(readme_table())

@@ -14,16 +14,16 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from scenechat.dialogue.language import FREE_SLOTS, Form, things
-from scenechat.dialogue.slot_templates import (
+from scenechat.language.description import FREE_SLOTS, Form, things
+from scenechat.language.slot_templates import (
     ARTICLES,
     DEMONSTRATIVES,
     TAIL,
     Template,
     templates,
 )
-from scenechat.dialogue.slot_values import word_slot
-from scenechat.dialogue.wording import Wording
+from scenechat.language.slot_values import word_slot
+from scenechat.language.wording import Wording
 
 EDGE_FILLERS = frozenset(
     {"please", "thanks", "now", "again", "then", "robot", "ok", "so", "just", "one", "ones"}
@@ -193,7 +193,7 @@ def _best_reading(
         swallowed = sum(
             word in language
             and word not in ARTICLES
-            and not (name in OBJECT_SLOTS and word in objects)
+            and not (name in OBJECT_SLOTS and (word in objects or word in PHRASE_WORDS))
             for name in FREE_SLOTS & slots.keys()
             for word in str(slots[name]).casefold().split()
         )  # what the slot kept, not what its clause's comma cut off; an object word in an
@@ -224,7 +224,7 @@ def _slots(
         if name in FREE_SLOTS:
             first = starts.index(match.start(name))
             last = first + value.count(" ")
-            cut = trimmed(wording, kept[first : last + 1])
+            cut = trimmed(wording, kept[first : last + 1], pointing=name in OBJECT_SLOTS)
             if cut is None or (
                 name in NAME_SLOTS and cut.split()[0].casefold() in NEVER_FIRST_IN_A_NAME
             ):
@@ -235,11 +235,18 @@ def _slots(
     return slots
 
 
-def trimmed(wording: Wording, indices: list[int]) -> str | None:
+def trimmed(wording: Wording, indices: list[int], *, pointing: bool = False) -> str | None:
     """The typed words at `indices`, without articles and fillers at either end, up to a
-    clause's comma ("a breakfast table, please remember it"); never only a pronoun."""
+    clause's comma ("a breakfast table, please remember it"); never only a pronoun, except
+    for an object phrase (`pointing`): "move it left", "remove that one", "swap them"."""
     indices = _first_clause(wording, indices)
     words = [wording.words[i].text for i in indices]
+    if pointing and (_POINTER.fullmatch(" ".join(words)) or _ONE_OF.match(" ".join(words))):
+        return wording.span(indices[0], indices[-1]).strip(" \"'`?!.,;:")
+    before = indices[0] - 1
+    pointed = before >= 0 and wording.words[before].text in _POINTING_WORDS
+    if pointing and words in (["one"], ["ones"]) and pointed:
+        return wording.span(before, indices[-1]).strip(" \"'`?!.,;:")  # "remove that one"
     while words and (
         words[0] in ARTICLES | DEMONSTRATIVES
         or words[0] in EDGE_FILLERS
@@ -258,6 +265,24 @@ def trimmed(wording: Wording, indices: list[int]) -> str | None:
         return None  # "where is the": no object named yet
     typed = wording.span(indices[0], indices[-1]).strip(" \"'`\u201c\u201d\u2018\u2019?!.,;:")
     return typed[:-2] if typed.endswith(("'s", "\u2019s")) and len(typed) > 2 else typed
+
+
+PHRASE_WORDS = frozenset(
+    {"both", "all", "two", "three", "first", "second", "third", "fourth", "last", "left",
+     "right", "leftmost", "rightmost", "middle", "centre", "center", "front", "back", "other",
+     "from", "of", "on", "at", "in", "and", "between", "next", "to", "near", "nearest",
+     "closest", "furthest", "farthest", "far", "behind", "side", "end", "one", "ones"}
+)  # fmt: skip
+"""Words an object phrase picks its object out by ("the second book from the left"): part of
+the phrase, not words of the language it swallowed."""
+_ONE_OF = re.compile(r"(?:one|either|any|neither) of \S")
+"""One of several, not which: "remove one of the books" asks which."""
+_POINTING_WORDS = frozenset({"that", "this", "those", "these", "other"})
+_POINTER = re.compile(
+    r"it|them|that|this|those|these|(?:that|this|the other|the same) ones?|the other|"
+    r"(?:both|all) of them|(?:the )?(?:two|both) (?:of them|ones)"
+)
+"""An object phrase that points back at what was said before instead of naming a kind."""
 
 
 def _first_clause(wording: Wording, indices: list[int]) -> list[int]:

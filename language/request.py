@@ -24,6 +24,10 @@ Intent = Literal[
     "edit",
     "help",
     "quit",
+    "correct",
+    "deny",
+    "confidence",
+    "check",
     "yes",
     "no",
     "out_of_domain",
@@ -31,9 +35,9 @@ Intent = Literal[
 ]
 INTENTS: tuple[Intent, ...] = get_args(Intent)
 
-EditAction = Literal["show", "put", "move", "remove"]
+EditAction = Literal["show", "put", "move", "remove", "swap"]
 """What an `edit` does to the demo table: show one of the paper's scenes, put a new object,
-move one (in a direction, or to a place by another), take one away."""
+move one (in a direction, or to a place by others), take one away, swap two."""
 
 SLOT_NAMES = (
     "name",
@@ -46,6 +50,7 @@ SLOT_NAMES = (
     "scene_number",
     "direction",
     "distance_cm",
+    "region",
 )
 
 
@@ -69,6 +74,9 @@ class Request:
     scene_number: int | None = None
     direction: str | None = None
     distance_cm: float | None = None
+    region: str | None = None
+    """A side of the table ("what is on the left side of the table?"): left, right, front,
+    back or middle."""
     missing: bool = False
     confidence: float = 1.0
     corrected: str | None = None

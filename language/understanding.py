@@ -21,11 +21,11 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
 
-from scenechat.dialogue.intent_model import Scores
-from scenechat.dialogue.language import forms
-from scenechat.dialogue.language import things as object_words
-from scenechat.dialogue.name_grounding import clean_name
-from scenechat.dialogue.reading_model import (
+from scenechat.language.description import forms
+from scenechat.language.description import things as object_words
+from scenechat.language.intent_model import Scores
+from scenechat.language.name_grounding import clean_name
+from scenechat.language.reading_model import (
     THING,
     Names,
     delexicalised,
@@ -35,10 +35,10 @@ from scenechat.dialogue.reading_model import (
     model,
     name_index,
 )
-from scenechat.dialogue.request import Intent, Request
-from scenechat.dialogue.slot_grounding import grounded, names_a_thing
-from scenechat.dialogue.slot_reading import SlotReading, read_slots
-from scenechat.dialogue.wording import Wording, words_of
+from scenechat.language.request import Intent, Request
+from scenechat.language.slot_grounding import grounded, names_a_thing
+from scenechat.language.slot_reading import SlotReading, read_slots
+from scenechat.language.wording import Wording, words_of
 
 MAX_UTTERANCE_CHARS = 2_000
 ASK_BELOW = 0.45
@@ -56,7 +56,7 @@ SWAP_ABOVE = 0.15
 best ("move C down a little bit": an edit whose slots no template found) asks instead."""
 TEMPLATE_BONUS = 0.2
 TEMPERATURE = 0.07
-MEMORY_CHANGING: frozenset[Intent] = frozenset({"teach", "forget", "rename", "undo"})
+MEMORY_CHANGING: frozenset[Intent] = frozenset({"teach", "forget", "rename", "undo", "correct"})
 ABOUT_LEARNED: dict[Intent, float] = {
     "similarity": 0.3,
     "explain": 0.3,
@@ -68,7 +68,7 @@ likely by this much: "this is a breakfast table" teaches it rather than comparin
 not known, and "how similar are cats and dogs" is not about scenes at all. A forget or rename
 of an unknown name is still one (the robot says which scenes it knows)."""
 KNOWN_NAME_SCORE = 70.0
-ABOUT_OBJECTS: frozenset[Intent] = frozenset({"locate", "edit"})
+ABOUT_OBJECTS: frozenset[Intent] = frozenset({"locate", "edit", "check"})
 UNKNOWN_THING_COST = 0.4
 """Likewise a reading about objects whose phrase has no word for anything on a table."""
 EVIDENCE_FLOOR = 0.35
@@ -81,6 +81,8 @@ NEEDS: dict[Intent, tuple[frozenset[str], ...]] = {
     "similarity": (frozenset({"name"}),),
     "locate": (frozenset({"object"}), frozenset({"relation", "landmark"})),
     "edit": (frozenset({"scene_number"}), frozenset({"object"})),
+    "correct": (frozenset({"new_name"}),),
+    "check": (frozenset({"object", "relation", "landmark"}),),
 }
 """The slots without which a reading of the intent is incomplete (any one set suffices)."""
 
@@ -186,7 +188,7 @@ def _things_named(reading: SlotReading, things: frozenset[str]) -> bool:
     said = [str(reading.slots[s]) for s in ("object", "landmark") if s in reading.slots]
     if not said or reading.slots.get("action") == "put":  # a new object may be anything
         return True
-    return all(set(s.casefold().split()) & things for s in said)
+    return all(names_a_thing(s, things=things) for s in said)  # "cpu": a slip of "cup"
 
 
 def refused(reading: Reading) -> bool:
@@ -268,7 +270,7 @@ def _stopped_short(wording: Wording, intent: Intent) -> bool:
 
 _REQUEST_SLOTS = frozenset(
     {"name", "other", "new_name", "object", "relation", "landmark", "action", "scene_number",
-     "direction", "distance_cm", "missing"}
+     "direction", "distance_cm", "missing", "region"}
 )  # fmt: skip
 
 

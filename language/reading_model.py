@@ -17,14 +17,14 @@ from dataclasses import dataclass, field
 from functools import cache, lru_cache
 from pathlib import Path
 
-from scenechat.dialogue import linear_model, weights_cache
-from scenechat.dialogue.intent_model import IntentModel, Scores
-from scenechat.dialogue.language import FREE_SLOTS, Example, forms, language_text, things
-from scenechat.dialogue.request import Intent
-from scenechat.dialogue.slot_templates import ARTICLES
-from scenechat.dialogue.slot_values import DIRECTIONS, NUMBERS
-from scenechat.dialogue.wording import Wording, words_of
 from scenechat.grounding.referring import RELATION_PHRASES
+from scenechat.language import linear_model, weights_cache
+from scenechat.language.description import FREE_SLOTS, Example, forms, language_text, things
+from scenechat.language.intent_model import IntentModel, Scores
+from scenechat.language.request import Intent
+from scenechat.language.slot_templates import ARTICLES
+from scenechat.language.slot_values import DIRECTIONS, NUMBERS
+from scenechat.language.wording import Wording, words_of
 
 SCENE, THING, NUMBER = "xscene", "xthing", "xnumber"
 
@@ -164,7 +164,7 @@ def _training_texts(example: Example) -> list[str]:
 
 
 def _unmarked(marked: str) -> str:
-    from scenechat.dialogue.language import example  # noqa: PLC0415 - the one parser of marks
+    from scenechat.language.description import example  # noqa: PLC0415 - the one parser of marks
 
     return example(marked).text
 
@@ -211,7 +211,8 @@ def _digest(source: Path) -> str:
 def _model_key() -> str:
     """A hash of what the vectors are made from: the language's text, and the code and
     settings that turn it into vectors (a changed line in either builds them again)."""
-    from scenechat.dialogue import intent_model, language, wording  # noqa: PLC0415
+    from scenechat.language import description as language  # noqa: PLC0415
+    from scenechat.language import intent_model, wording  # noqa: PLC0415
 
     modules = (intent_model, language, wording, sys.modules[__name__])
     sources = [_digest(Path(module.__file__ or "")) for module in modules]
@@ -252,13 +253,22 @@ def linear() -> linear_model.LinearIntentModel:
         return _trained_linear()
 
 
+def trained_keys() -> dict[str, str]:
+    """The cache keys of the trained files this language and this code need, by kind."""
+    return {"intent-neighbours": _model_key(), "intent-weights": _linear_key()}
+
+
+def _linear_key() -> str:
+    return weights_cache.key_of(
+        [repr(linear_model.SETTINGS), _model_key(), _digest(Path(linear_model.__file__))]
+    )
+
+
 @cache
 def _trained_linear() -> linear_model.LinearIntentModel:
     """Loaded from the cache when trained before on exactly these examples and features."""
     near = _built_model()
-    key = weights_cache.key_of(
-        [repr(linear_model.SETTINGS), _model_key(), _digest(Path(linear_model.__file__))]
-    )
+    key = _linear_key()
     saved = weights_cache.load(key)
     if linear_model.fits(saved, features=len(near.columns), intents=near.intents):
         return linear_model.LinearIntentModel(near.intents, saved["weights"], saved["bias"])
@@ -351,7 +361,7 @@ def warm_up() -> threading.Thread:
     """Build the model and the templates on a background thread while the person reads the
     first prompt, so that neither the prompt nor (usually) the first utterance waits; then
     compile the templates' expressions, which an utterance does not wait for."""
-    from scenechat.dialogue.slot_templates import compile_all, templates  # noqa: PLC0415
+    from scenechat.language.slot_templates import compile_all, templates  # noqa: PLC0415
 
     def build() -> None:
         model()

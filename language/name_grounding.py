@@ -13,12 +13,12 @@ from __future__ import annotations
 from collections.abc import Collection
 from dataclasses import replace
 
-from scenechat.dialogue.language import Form, forms
-from scenechat.dialogue.reading_model import Names
-from scenechat.dialogue.request import Intent
-from scenechat.dialogue.slot_reading import SlotReading, trimmed
-from scenechat.dialogue.slot_templates import ARTICLES, DEMONSTRATIVES
-from scenechat.dialogue.wording import Wording, words_of
+from scenechat.language.description import Form, forms
+from scenechat.language.reading_model import Names
+from scenechat.language.request import Intent
+from scenechat.language.slot_reading import SlotReading, trimmed
+from scenechat.language.slot_templates import ARTICLES, DEMONSTRATIVES
+from scenechat.language.wording import Wording, words_of
 
 
 def ending_in_names(

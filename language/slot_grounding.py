@@ -13,7 +13,7 @@ import re
 from collections.abc import Collection
 from dataclasses import replace
 
-from scenechat.dialogue.name_grounding import (
+from scenechat.language.name_grounding import (
     after_lead_ins,
     ending_in_names,
     learned_spans,
@@ -22,11 +22,11 @@ from scenechat.dialogue.name_grounding import (
     snapped_to_names,
     with_names_said,
 )
-from scenechat.dialogue.reading_model import Names
-from scenechat.dialogue.request import Intent
-from scenechat.dialogue.slot_reading import SlotReading
-from scenechat.dialogue.slot_templates import ARTICLES, DEMONSTRATIVES
-from scenechat.dialogue.wording import Wording, is_slip
+from scenechat.language.reading_model import Names
+from scenechat.language.request import Intent
+from scenechat.language.slot_reading import SlotReading
+from scenechat.language.slot_templates import ARTICLES, DEMONSTRATIVES
+from scenechat.language.wording import Wording, is_slip
 
 
 def grounded(
@@ -113,13 +113,28 @@ def _cut_to_things(said: str, things: frozenset[str], language: frozenset[str]) 
     if not marks:
         return said
     last = marks[-1]
-    if not all(w in language for w in folded[last + 1 :]):
-        last = len(words) - 1  # "book nook": an unknown word may be what is meant
+    tail = " ".join(folded[last + 1 :])
+    if not all(w in language for w in folded[last + 1 :]) or _MODIFIER_TAIL.match(tail):
+        last = len(words) - 1  # "book nook", "book on the left": what is meant goes on
     first = 0
     for k in range(1, marks[0]):
         if folded[k] in ARTICLES | DEMONSTRATIVES:
             first = k + 1  # "i'd like a bowl": what comes after the last article before it
+    if first >= 3 and folded[first - 2] == "of" and folded[first - 3] in _ONE_OF:
+        first -= 3  # "one of the books" is one book, not the books
+    if first and folded[first - 1] in _POINTING and folded[first:] in (["one"], ["ones"]):
+        first -= 1  # "that one", "the other one": the pointing word is the reference
     return " ".join(words[first : last + 1]) or said
+
+
+_MODIFIER_TAIL = re.compile(
+    r"(?:on|to|at|in|from|towards?|nearest|closest)?\s*(?:the\s+)?(?:very\s+|far\s+)?"
+    r"(?:left|right|middle|centre|center|front|back|end|rear|side)\b"
+)
+"""What may follow the thing in an object phrase and picks it out: a side or an end ("the book
+on the left", "the cup at the back", "the second one from the right")."""
+_ONE_OF = frozenset({"one", "either", "any", "neither"})
+_POINTING = frozenset({"that", "this", "other", "those", "these"})
 
 
 STAND_INS = frozenset(

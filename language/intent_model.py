@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from scenechat.dialogue.request import INTENTS, Intent
+from scenechat.language.request import INTENTS, Intent
 
 NEIGHBOURS = 2
 """An intent scores the mean cosine of its two examples nearest the utterance."""

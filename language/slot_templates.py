@@ -17,9 +17,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 
-from scenechat.dialogue.language import FREE_SLOTS, Form, forms
-from scenechat.dialogue.slot_values import SLOT_PATTERNS
-from scenechat.dialogue.wording import words_of
+from scenechat.language.description import FREE_SLOTS, Form, forms
+from scenechat.language.slot_values import SLOT_PATTERNS
+from scenechat.language.wording import words_of
 
 ARTICLES = frozenset({"a", "an", "the", "my", "our", "your"})
 """Words a template takes any of in their place ("this is a desk", "this is the desk")."""

@@ -23,8 +23,8 @@ from typing import TypeGuard
 import numpy as np
 import numpy.typing as npt
 
-from scenechat.dialogue.intent_model import IntentModel, Scores
-from scenechat.dialogue.request import Intent
+from scenechat.language.intent_model import IntentModel, Scores
+from scenechat.language.request import Intent
 
 COST = 1.0
 """The SVM's C: how much a misread example costs against the size of the weights."""

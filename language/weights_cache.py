@@ -23,6 +23,10 @@ import numpy as np
 import numpy.typing as npt
 
 FORMAT = "scenechat-linear-1"
+SHIPPED = Path(__file__).resolve().parent / "trained"
+"""The trained files the package ships (`python -m scenechat.language train` writes them):
+looked in first, so that no user's machine trains at run time; the user's cache only holds
+what a changed language or trainer needed built again."""
 
 
 def cache_dir() -> Path:
@@ -62,12 +66,13 @@ def save(key: str, *, weights: npt.NDArray[np.float32], bias: npt.NDArray[np.flo
 def load_arrays(kind: str, key: str) -> dict[str, npt.NDArray[Any]] | None:
     """The arrays of `kind` saved under `key` as they were saved (numbers and strings, never
     pickled objects), or None when there are none or they cannot be read."""
-    path = cache_dir() / f"{kind}-{key}.npz"
-    try:
-        with np.load(path, allow_pickle=False) as saved:
-            return {name: saved[name] for name in saved.files}
-    except (OSError, ValueError, KeyError, EOFError):
-        return None
+    for folder in (SHIPPED, cache_dir()):
+        try:
+            with np.load(folder / f"{kind}-{key}.npz", allow_pickle=False) as saved:
+                return {name: saved[name] for name in saved.files}
+        except (OSError, ValueError, KeyError, EOFError):
+            continue
+    return None
 
 
 def save_arrays(kind: str, key: str, arrays: Mapping[str, npt.NDArray[Any]]) -> None:
@@ -78,7 +83,7 @@ def save_arrays(kind: str, key: str, arrays: Mapping[str, npt.NDArray[Any]]) -> 
         folder.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
         with os.fdopen(handle, "wb") as out:
-            np.savez(out, allow_pickle=False, **arrays)
+            (np.savez_compressed if folder == SHIPPED else np.savez)(out, **arrays)
         os.replace(temporary, folder / f"{kind}-{key}.npz")
         _prune(folder, kind)
     except (OSError, ValueError):

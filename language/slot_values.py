@@ -42,9 +42,41 @@ def _alternatives(phrases: Sequence[str]) -> str:
     return "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
 
 
+PLACES: tuple[tuple[str, str], ...] = (
+    *RELATION_PHRASES,
+    ("between", "between"),
+    ("in between", "between"),
+    ("closer to", "closer_to"),
+    ("nearer to", "closer_to"),
+    ("nearer", "closer_to"),
+    ("away from", "away_from"),
+    ("further from", "away_from"),
+    ("farther from", "away_from"),
+)
+"""Spoken places: the relations, and the places an edit composes from others ("between the
+books", "closer to D", "away from B"), which are no relation a scene is described by."""
+REGIONS: Mapping[str, str] = {
+    "left": "left",
+    "left hand": "left",
+    "left-hand": "left",
+    "right": "right",
+    "right hand": "right",
+    "right-hand": "right",
+    "front": "front",
+    "back": "back",
+    "rear": "back",
+    "far": "back",
+    "near": "front",
+    "middle": "middle",
+    "centre": "middle",
+    "center": "middle",
+}
+"""Sides of the table as people name them ("on the right-hand side", "in the centre")."""
+
 _NUMBER = r"\d+(?:\.\d+)?|" + _alternatives(list(NUMBERS))
 SLOT_PATTERNS: Mapping[str, str] = {
-    "relation": _alternatives([p for p, _ in RELATION_PHRASES]),
+    "relation": _alternatives([p for p, _ in PLACES]),
+    "region": _alternatives(list(REGIONS)),
     "direction": _alternatives(list(DIRECTIONS)),
     "scene_number": r"s?[123]|one|two|three|first|second|third",
     "distance_cm": _NUMBER,
@@ -54,7 +86,9 @@ SLOT_PATTERNS: Mapping[str, str] = {
 
 def word_slot(name: str, value: str) -> dict[str, Any]:
     if name == "relation":
-        return {"relation": dict(RELATION_PHRASES)[value]}
+        return {"relation": dict(PLACES)[value]}
+    if name == "region":
+        return {"region": REGIONS[value]}
     if name == "direction":
         return {"direction": DIRECTIONS[value]}
     number = float(value) if value[0].isdigit() else NUMBERS.get(value, 1.0)

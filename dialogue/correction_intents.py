@@ -1,0 +1,81 @@
+"""The intents that correct the robot: "no, call it X" after a teach, "that's not a X" after a
+recognition, and "how sure are you?" after an answer.
+
+A correction is only ever about the turn just before it: "I meant writing desk" renames what
+was just taught (one change, undone by one "undo"), and said at any other time it changes
+nothing and says how to rename a scene instead.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+
+from scenechat.dialogue import replies
+from scenechat.dialogue.context import Context
+from scenechat.dialogue.explanations import explanation
+from scenechat.dialogue.questions import AskName
+from scenechat.dialogue.turn import Turn
+from scenechat.language.request import Request
+from scenechat.memory import SceneNameError, UnknownSceneError, checked_name
+
+_CORRECTING = re.compile(
+    r"^\W*(?:no+|nope|sorry|actually|wait|oops|not|wrong|i meant|i mean|scratch that)\b",
+    re.IGNORECASE,
+)
+"""How a correction starts: "no wait, call it a study desk", "actually, name it ..."."""
+
+
+def as_correction(ctx: Context, utterance: str, request: Request) -> Request:
+    """A teach said as a correction right after a teach ("no wait, call it a study desk") is
+    that correction: renaming what was just taught, not teaching a second scene."""
+    if request.intent != "teach" or ctx.just_taught is None or not request.name:
+        return request
+    if not _CORRECTING.match(utterance):
+        return request
+    return replace(request, intent="correct", new_name=request.name, name=None)
+
+
+def correct(ctx: Context, utterance: str, request: Request) -> Turn:
+    """Rename the scene the previous turn taught to the name the person meant."""
+    taught, new_name = ctx.just_taught, checked_name(request.new_name or "")
+    if taught is None or taught not in ctx.memory.names():
+        reply = (
+            "I have not just learned anything to correct. To rename a scene, say "
+            "'rename NAME to NEW'."
+        )
+        return ctx.turn(utterance, "correct", reply)
+    if new_name.casefold() == taught.casefold():
+        return ctx.turn(utterance, "correct", f"I have it as {taught!r} already.")
+    try:
+        old, new = ctx.memory.rename(taught, new_name)  # returns only once committed
+    except (SceneNameError, UnknownSceneError) as refused:
+        return ctx.turn(utterance, "correct", f"I kept {taught!r}: {refused}.")
+    ctx.just_taught = new
+    reply = f"Sorry about that: I now call it {new!r} instead of {old!r}."
+    return ctx.turn(utterance, "correct", reply, learned=new)
+
+
+def deny(ctx: Context, utterance: str, request: Request) -> Turn:
+    """ "That's not a reading desk": ask what it is, and learn the answer."""
+    said = request.name or ctx.topic
+    ctx.ask(AskName(ctx.individual))
+    if said:
+        reply = (
+            f"I'm sorry. If this is not {said!r}, what is it? Tell me its name and I'll learn it."
+        )
+    else:
+        reply = "I'm sorry. What is it, then? Tell me its name and I'll learn it."
+    return ctx.turn(utterance, "deny", reply, scene=ctx.individual)
+
+
+def confidence(ctx: Context, utterance: str, _: Request) -> Turn:
+    """How sure the last answer about a scene was: its degree and what it rests on."""
+    named = ctx.topic
+    if named is None or named not in ctx.memory.names():
+        reply = "I have not said what anything is yet: ask 'what is this?' first."
+        return ctx.turn(utterance, "confidence", reply)
+    degree = ctx.degrees().get(named, 0.0)
+    sure = f"As sure as its degree: this is {replies.graded(named, degree)}."
+    because = explanation(named, ctx.memory.scene_class(named), ctx.individual, degree)
+    return ctx.turn(utterance, "confidence", f"{sure} {because}", scene=ctx.individual)

@@ -1,0 +1,203 @@
+"""The demo table as a simulator: show one of the paper's scenes, put, move, remove, swap.
+
+An edit changes the table only when every object it names is grounded: the phrase picks out
+one object (or exactly the objects a plural names), else reference.py asks which. The table
+before the edit is kept, so "undo" puts it back; learned scenes are never touched here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from scenechat.dialogue import replies
+from scenechat.dialogue.context import Context
+from scenechat.dialogue.reference import referred_object, referred_objects
+from scenechat.dialogue.turn import Turn
+from scenechat.grounding import Frame, demo_frame
+from scenechat.grounding.editing import (
+    STEP_M,
+    added,
+    moved,
+    moved_away_from,
+    moved_closer_to,
+    placed,
+    swapped,
+    with_object,
+    without,
+)
+from scenechat.grounding.errors import EditRefusedError
+from scenechat.language.request import EditAction, Request
+
+
+def edit(ctx: Context, utterance: str, request: Request) -> Turn:
+    if request.action is None:  # "C2" alone: the table is not changed on a guess
+        return ctx.turn(utterance, "unknown", replies.WHAT_TO_DO_WITH_THE_TABLE)
+    if request.action != "show" and not ctx.world.frame.editable:
+        return ctx.turn(
+            utterance,
+            "edit",
+            f"I can only change the demo table; these percepts come from {ctx.world.frame.source}.",
+        )
+    if request.action == "move":
+        return (_move_to if request.landmark else _move)(ctx, utterance, request)
+    return _EDITS[request.action](ctx, utterance, request)
+
+
+def _show(ctx: Context, utterance: str, request: Request) -> Turn:
+    scene = f"S{request.scene_number or 1}"
+    ctx.edit_frame(demo_frame(scene))
+    features = replies.table_features_text(list(ctx.individual.items()))
+    reply = f"The demo table now shows the paper's scene {scene}: {features}."
+    return ctx.turn(utterance, "edit", reply, scene=ctx.individual)
+
+
+def _put(ctx: Context, utterance: str, request: Request) -> Turn:
+    word = request.object or ""
+    type_name = ctx.synonyms.get(word.casefold(), word.rstrip("s").capitalize())
+    relation = request.relation if request.landmark else None
+    landmark_ids: tuple[str, ...] = ()
+    if relation is not None:
+        landmarks = _landmarks(ctx, utterance, relation, request.landmark or "")
+        if isinstance(landmarks, Turn):
+            return landmarks
+        landmark_ids = landmarks
+    try:
+        if relation is None:
+            frame, new = with_object(ctx.world.frame, type_name)
+        else:
+            frame, new = added(
+                ctx.world.frame, type_name, relation=relation, landmark_ids=landmark_ids
+            )
+    except EditRefusedError as refused:
+        return ctx.turn(utterance, "edit", f"I cannot put a {type_name.lower()}: {refused}.")
+    ctx.edit_frame(frame)
+    ctx.mention(new)
+    where = f" {_place_words(relation)} {replies.joined(list(landmark_ids))}" if relation else ""
+    return _edited(
+        ctx, utterance, f"I put a {type_name.lower()} ({new}){where}.", objects=landmark_ids
+    )
+
+
+def _landmarks(ctx: Context, utterance: str, relation: str, phrase: str) -> tuple[str, ...] | Turn:
+    """The landmark ids a place needs: two for "between" ("the books", "B and D"), else one."""
+    if relation == "between":
+        found = referred_objects(ctx, utterance, "edit", phrase, count=2)
+        return found if isinstance(found, Turn) else tuple(i for i, _ in found)
+    one = referred_object(ctx, utterance, "edit", phrase)
+    return one if isinstance(one, Turn) else (one[0],)
+
+
+def _targets(ctx: Context, utterance: str, phrase: str) -> tuple[str, ...] | Turn:
+    """The demo-table objects a move or removal is about ("both books" is two), or the turn
+    that asks or says why not."""
+    found = referred_objects(ctx, utterance, "edit", phrase)
+    return found if isinstance(found, Turn) else tuple(i for i, _ in found)
+
+
+def _move(ctx: Context, utterance: str, request: Request) -> Turn:
+    targets = _targets(ctx, utterance, request.object or "")
+    if isinstance(targets, Turn):
+        return targets
+    direction = request.direction or "left"
+    distance_m = request.distance_cm / 100 if request.distance_cm else STEP_M
+    frame, done = ctx.world.frame, []
+    for object_id in targets:
+        try:
+            move = moved(frame, object_id, direction, distance_m=distance_m)
+        except EditRefusedError as refused:
+            return ctx.turn(utterance, "edit", str(refused))  # nothing moved: all or none
+        frame = move.frame
+        said = f"{object_id} {direction} by {move.distance_m * 100:.0f} cm"
+        if move.blocked_by is not None:  # stopped short rather than into another box
+            said += f" (not {distance_m * 100:.0f}: {move.blocked_by} is in the way)"
+        done.append(said)
+    ctx.edit_frame(frame)
+    return _edited(ctx, utterance, f"I moved {replies.joined(done)}.", objects=targets)
+
+
+def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
+    referred = referred_object(ctx, utterance, "edit", request.object or "")
+    if isinstance(referred, Turn):
+        return referred
+    object_id, relation = referred[0], request.relation or "near"
+    landmarks = _landmarks(ctx, utterance, relation, request.landmark or "")
+    if isinstance(landmarks, Turn):
+        return landmarks
+    if object_id in landmarks:
+        onto = {"above": "onto", "below": "under"}.get(relation, _place_words(relation))
+        return ctx.turn(utterance, "edit", f"I cannot put {object_id} {onto} itself.")
+    try:
+        frame = _placed(ctx, object_id, relation=relation, landmark_ids=landmarks)
+    except EditRefusedError as refused:
+        return ctx.turn(utterance, "edit", f"I cannot move {object_id}: {refused}.")
+    ctx.edit_frame(frame)
+    ctx.mention(object_id)
+    where = f"{_place_words(relation)} {replies.joined(list(landmarks))}"
+    return _edited(ctx, utterance, f"I moved {object_id} {where}.", objects=(object_id,))
+
+
+def _placed(ctx: Context, object_id: str, *, relation: str, landmark_ids: tuple[str, ...]) -> Frame:
+    """The table with the object at the place: the composed places move it by a step or to
+    touching; a relation or "between" places it there."""
+    frame = ctx.world.frame
+    if relation == "closer_to":
+        return moved_closer_to(frame, object_id, landmark_id=landmark_ids[0]).frame
+    if relation == "away_from":
+        return moved_away_from(frame, object_id, landmark_id=landmark_ids[0]).frame
+    return placed(frame, object_id, relation=relation, landmark_ids=landmark_ids)
+
+
+def _place_words(relation: str) -> str:
+    return {"closer_to": "closer to", "away_from": "away from"}.get(
+        relation, relation.replace("_", " ")
+    )
+
+
+def _swap(ctx: Context, utterance: str, request: Request) -> Turn:
+    """ "swap B and D", "swap the two books", "swap them"."""
+    if request.landmark:
+        first = referred_object(ctx, utterance, "edit", request.object or "")
+        if isinstance(first, Turn):
+            return first
+        second = referred_object(ctx, utterance, "edit", request.landmark)
+        if isinstance(second, Turn):
+            return second
+        pair = (first[0], second[0])
+    else:
+        both = referred_objects(ctx, utterance, "edit", request.object or "", count=2)
+        if isinstance(both, Turn):
+            return both
+        pair = (both[0][0], both[1][0])
+    try:
+        frame = swapped(ctx.world.frame, object_ids=pair)
+    except EditRefusedError as refused:
+        return ctx.turn(utterance, "edit", f"I cannot swap them: {refused}.")
+    ctx.edit_frame(frame)
+    ctx.mention(*pair)
+    return _edited(ctx, utterance, f"I swapped {pair[0]} and {pair[1]}.", objects=pair)
+
+
+def _remove(ctx: Context, utterance: str, request: Request) -> Turn:
+    targets = _targets(ctx, utterance, request.object or "")
+    if isinstance(targets, Turn):
+        return targets
+    frame = ctx.world.frame
+    for object_id in targets:
+        frame = without(frame, object_id)
+    ctx.edit_frame(frame)
+    ctx.mentioned = [m for m in ctx.mentioned if m not in targets]
+    return _edited(ctx, utterance, f"I took {replies.joined(list(targets))} away.", objects=targets)
+
+
+def _edited(ctx: Context, utterance: str, done: str, *, objects: tuple[str, ...]) -> Turn:
+    features = replies.table_features_text(list(ctx.individual.items()))
+    reply = f"{done} The table now gives {features}."
+    return ctx.turn(utterance, "edit", reply, scene=ctx.individual, objects=objects)
+
+
+_EDITS: dict[EditAction, Callable[[Context, str, Request], Turn]] = {
+    "show": _show,
+    "put": _put,
+    "remove": _remove,
+    "swap": _swap,
+}

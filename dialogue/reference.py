@@ -1,0 +1,135 @@
+"""Which objects the person means, in the conversation: a phrase resolved on the table with the
+objects named before it, or a question back when it does not pick them out.
+
+Grounding gives each object a degree for the phrase (`resolve_phrase`); here the conversation
+adds what only it knows: what "it" and "the other one" point back at (`Context.mentioned`),
+the answer to an earlier "which one?", and the rule that the robot never acts on a guess.
+A bare kind ("the book") said where two objects are that kind to at least `KIND_SURE` picks
+out neither: a definite phrase presupposes one such object, so the robot asks, whatever the
+difference in their type degrees (a book seen less clearly is no less a book that was meant).
+"""
+
+from __future__ import annotations
+
+import re
+
+from scenechat.dialogue import replies
+from scenechat.dialogue.choice import Choice
+from scenechat.dialogue.context import Context
+from scenechat.dialogue.questions import ConfirmReading
+from scenechat.dialogue.turn import Turn
+from scenechat.grounding import Resolution
+from scenechat.grounding.object_phrase import ObjectPhrase, parse_object_phrase
+from scenechat.grounding.referring import resolve_phrase
+
+_ONE_OF = re.compile(r"\s*(?:just |only )?(?:one|any|either) (?:of )?(?:the|them|those)\b", re.I)
+KIND_SURE = 0.5
+"""Objects of a kind to at least this are each "the book" a bare kind may mean."""
+OFFERED = 3
+"""How many candidates "which one do you mean?" names."""
+
+
+def resolution(ctx: Context, phrase: str) -> Resolution:
+    """The objects `phrase` may mean, with degrees, given what was mentioned before."""
+    parsed = parse_object_phrase(phrase)
+    return resolve_phrase(ctx.world, parsed, synonyms=ctx.synonyms, mentioned=tuple(ctx.mentioned))
+
+
+def _kind_unclear(phrase: str, found: Resolution) -> bool:
+    """A bare kind with two or more objects of that kind to at least `KIND_SURE`."""
+    if found.plural or not _bare_kind(parse_object_phrase(phrase)):
+        return False
+    return sum(degree >= KIND_SURE for _, degree in found.candidates) > 1
+
+
+def _bare_kind(phrase: ObjectPhrase) -> bool:
+    """Only a kind was said: nothing (id, side, order, landmark, pronoun) picks one out."""
+    return (
+        phrase.head is not None
+        and phrase.object_id is None
+        and phrase.side is None
+        and phrase.ordinal is None
+        and phrase.relation is None
+        and phrase.pronoun is None
+        and not phrase.every
+        and phrase.count is None
+    )
+
+
+def referred_object(
+    ctx: Context, utterance: str, intent: str, phrase: str, found: Resolution | None = None
+) -> tuple[str, float] | Turn:
+    """The one object a phrase refers to with its degree, or the turn that asks or says why
+    not (`found`: the phrase already resolved, when the caller needed that first)."""
+    if found is None:
+        found = resolution(ctx, phrase)
+    if ctx.chosen is not None and ctx.chosen[0] == phrase:
+        chosen = [c for c in found.candidates if c[0] == ctx.chosen[1]]
+        if chosen:
+            ctx.mention(chosen[0][0])
+            return chosen[0]
+    if not found.candidates:
+        return not_found(ctx, utterance, intent, phrase, found)
+    unclear = found.ambiguous or _kind_unclear(phrase, found)
+    if unclear or (found.plural and len(found.candidates) > 1):
+        return which(ctx, utterance, phrase, found)
+    ctx.mention(found.candidates[0][0])
+    return found.candidates[0]
+
+
+def referred_objects(
+    ctx: Context, utterance: str, intent: str, phrase: str, *, count: int | None = None
+) -> tuple[tuple[str, float], ...] | Turn:
+    """All the objects a phrase means ("both books", "them", "B and D"): one or more, or the
+    turn that asks; `count` objects exactly when a caller needs that many."""
+    found = resolution(ctx, phrase)
+    if not found.candidates:
+        return not_found(ctx, utterance, intent, phrase, found)
+    if _ONE_OF.match(phrase):  # "one of the books": one of them, which is not said
+        return (
+            which(ctx, utterance, phrase, found)
+            if len(found.candidates) > 1
+            else found.candidates[:1]
+        )
+    if not found.plural:
+        one = referred_object(ctx, utterance, intent, phrase, found)
+        return one if isinstance(one, Turn) else (one,)
+    meant = found.candidates
+    if count is not None and len(meant) != count:
+        names = replies.joined([i for i, _ in meant])
+        reply = f"{phrase!r} names {len(meant)} objects here ({names}); I need {count}."
+        return ctx.turn(utterance, intent, reply)
+    ctx.mention(*(i for i, _ in meant))
+    return meant
+
+
+def not_found(ctx: Context, utterance: str, intent: str, phrase: str, found: Resolution) -> Turn:
+    """Why nothing fits: nothing of that kind here, a pronoun with nothing before it, or a
+    word that is no known kind (with a "did you mean" when one is spelt close)."""
+    if found.unknown_word is None:
+        return ctx.turn(utterance, intent, f"I see no {phrase} here.")
+    if not found.unknown_word:
+        reply = "Which object? Name it by its id or type, as in 'where is the cup?'."
+        return ctx.turn(utterance, intent, reply)
+    reply = f"I don't know what {found.unknown_word!r} is."
+    if found.suggestion is None:
+        reply = reply[:-1] + ": no object on the table has that id or type."
+    else:
+        said = re.sub(
+            rf"\b{re.escape(found.unknown_word)}\b",
+            found.suggestion.lower(),
+            utterance,
+            count=1,
+            flags=re.IGNORECASE,
+        )
+        ctx.ask(ConfirmReading(said))
+        reply += f" Did you mean {found.suggestion!r}? (yes/no)"
+    return ctx.turn(utterance, intent, reply)
+
+
+def which(ctx: Context, utterance: str, phrase: str, found: Resolution) -> Turn:
+    """ "Which one do you mean: B (0.70) or D (1.00)?": the close candidates, named."""
+    offered = found.candidates[:OFFERED]
+    ctx.ask(Choice(utterance, phrase, tuple(i for i, _ in offered)))
+    options = replies.alternatives([f"{i} ({replies.degree_text(d)})" for i, d in offered])
+    return ctx.turn(utterance, "clarify", f"Which one do you mean: {options}?")
