@@ -491,7 +491,7 @@ def static(cache: Path, *, dims: int = 256) -> tuple[Encoder, dict[str, Any]]:
     def encode(texts: list[str]) -> Any:
         import numpy as np  # noqa: PLC0415
 
-        vectors = np.nan_to_num(model.encode(texts))  # no known token: a zero vector
+        vectors = np.nan_to_num(model.encode(texts).astype(np.float32))  # float16 as saved
         norms = np.linalg.norm(vectors, axis=1, keepdims=True)
         return vectors / np.maximum(norms, 1e-9)
 

@@ -130,10 +130,14 @@ def _unclear(ctx: Context, utterance: str, reading: Reading) -> Turn | None:
         )
     things = object_words() | {t.casefold() for t in _things(ctx.world, ctx.synonyms)}
     if (
-        should_ask(utterance, request, things=things)
+        should_ask(reading.said or utterance, request, things=things)
         or (request.intent == "undo" and not ctx.changed_here())
-        or (request.intent in MEMORY_CHANGING and request.confidence < CONFIRM_BELOW)
-    ):
+        or (
+            request.intent in MEMORY_CHANGING
+            and request.confidence < CONFIRM_BELOW
+            and not (request.intent == "correct" and ctx.just_taught is not None)
+        )
+    ):  # a correction right after a teach is one undoable rename of what was just said
         ctx.ask(ConfirmRequest(request))
         return ctx.turn(utterance, "clarify", f"Shall I {what_it_would_do(request)}? (yes/no)")
     return None

@@ -15,8 +15,17 @@ def what_it_would_do(request: Request) -> str:
         return _about_scenes(request)
     if request.intent == "locate":
         return _locate(request)
+    if request.intent == "describe" and request.object:
+        return f"tell you about the {request.object}"
     if request.intent == "edit":
         return _edit(request)
+    if request.intent == "check":
+        place = (request.relation or "near").replace("_", " ")
+        return f"check whether the {request.object} is {place} the {request.landmark}"
+    if request.intent == "correct":
+        return f"call the scene I just learned {request.new_name!r} instead"
+    if request.intent == "deny":
+        return "learn what this is instead"
     return _SLOTLESS.get(request.intent, "do that")
 
 
@@ -45,10 +54,13 @@ _SLOTLESS = {
     "undo": "undo the last change",
     "help": "tell you what I understand",
     "quit": "end our conversation",
+    "confidence": "say how sure I am",
 }
 
 
 def _locate(request: Request) -> str:
+    if request.region and not request.object:
+        return f"tell you what is on the {request.region} of the table"
     if request.object:
         return f"find the {request.object}"
     place = (request.relation or "near").replace("_", " ")
@@ -62,4 +74,14 @@ def _edit(request: Request) -> str:
         return f"put a {request.object} on the demo table"
     if request.action == "remove":
         return f"take the {request.object} off the demo table"
+    if request.action == "swap":
+        other = f" and the {request.landmark}" if request.landmark else ""
+        return f"swap the {request.object}{other}"
+    if request.landmark:
+        place = {"closer_to": "closer to", "away_from": "away from"}.get(
+            request.relation or "near", (request.relation or "near").replace("_", " ")
+        )
+        return f"move the {request.object} {place} the {request.landmark}"
+    if request.direction:
+        return f"move the {request.object} {request.direction}"
     return f"move the {request.object}"

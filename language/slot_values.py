@@ -28,6 +28,10 @@ DIRECTIONS: Mapping[str, str] = {
     "closer": "back",
     "towards me": "back",
     "nearer": "back",
+    "to the front": "back",
+    "towards the front": "back",
+    "to the back": "forward",
+    "towards the back": "forward",
     "up": "up",
     "down": "down",
 }

@@ -17,12 +17,14 @@ The result carries a confidence in [0, 1]; the manager asks instead of acting be
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
 
 from scenechat.language.description import forms
 from scenechat.language.description import things as object_words
+from scenechat.language.english import english_words
 from scenechat.language.intent_model import Scores
 from scenechat.language.name_grounding import clean_name
 from scenechat.language.reading_model import (
@@ -93,6 +95,8 @@ class Reading:
 
     request: Request
     runner_up: Request | None = None
+    said: str = ""
+    """The words the request was read from: the whole utterance, or one clause of it."""
 
 
 def understand(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) -> Request:
@@ -101,10 +105,77 @@ def understand(text: str, *, names: Sequence[str] = (), things: Iterable[str] = 
 
 
 def read(text: str, *, names: Sequence[str] = (), things: Iterable[str] = ()) -> Reading:
-    """How `text` reads against the learned scene `names` and the `things` on the table."""
-    thing_words = _thing_words(tuple(things))
+    """How `text` reads against the learned scene `names` and the `things` on the table.
+
+    A long message is also read clause by clause ("so my sister came over yesterday, anyway,
+    remember this as the tea party"): the request is where a clause reads as one, most often
+    the last, and the reading says which clause it came from (`said`)."""
+    on_table = tuple(things)
+    text = _undislocated(text, _thing_words(on_table))
+    whole = replace(_read_one(text, names=names, things=on_table), said=text)
+    clauses = _clauses(text)
+    if len(clauses) < 2:
+        return whole
+    best = whole
+    for clause in clauses:
+        reading = replace(_read_one(clause, names=names, things=on_table), said=clause)
+        if _rank(reading) >= _rank(best):
+            best = reading
+    return best
+
+
+_DISLOCATED = re.compile(
+    r"^\s*(?P<phrase>[^,:;\-\u2013\u2014]{1,60}?)\s*(?:,|:|\s[-\u2013\u2014]+)\s*"
+    r"(?P<rest>.*?)\b(?P<pronoun>it|that one|that|them)\b(?P<tail>.*)$",
+    re.IGNORECASE,
+)
+
+
+def _undislocated(text: str, things: frozenset[str]) -> str:
+    """ "glass C - put it next to plate A" is "put glass C next to plate A": an object phrase
+    said first and then pointed back at ("the left bowl, where is it?") is put in its place,
+    when it names a thing."""
+    found = _DISLOCATED.match(text)
+    if found is None:
+        return text
+    phrase = found["phrase"].strip()
+    words = phrase.casefold().split()
+    if not words or not any(w in things for w in words) or len(words) > 8:
+        return text
+    if words[0] not in ("the", "a", "an", "this", "that", "my") and not _ID.fullmatch(words[-1]):
+        phrase = "the " + phrase
+    return f"{found['rest']}{phrase}{found['tail']}".strip()
+
+
+_ID = re.compile(r"[a-z]\d*")
+CLAUSE_FROM_WORDS = 8
+"""A message this long is read clause by clause too."""
+_CLAUSE_BREAK = re.compile(
+    r"[.!?;]+\s+|,\s*(?=(?:so|anyway|but|and|well|ok|okay|now|then|please|could|can|would)\b)"
+    r"|\s+(?:anyway|but)\s+|\s+-+\s+",
+    re.IGNORECASE,
+)
+
+
+def _clauses(text: str) -> list[str]:
+    if len(text.split()) < CLAUSE_FROM_WORDS:
+        return []
+    return [c.strip(" ,") for c in _CLAUSE_BREAK.split(text) if len(c.split()) >= 1]
+
+
+def _rank(reading: Reading) -> tuple[bool, bool, float]:
+    """A reading that can be acted on beats one that is refused, a complete one an incomplete
+    one, then the surer; on a tie the later clause (`>=` in `read`)."""
+    request = reading.request
+    return (not refused(reading), complete(request), request.confidence)
+
+
+def _read_one(text: str, *, names: Sequence[str], things: tuple[str, ...]) -> Reading:
+    thing_words = _thing_words(things)
     known = name_index(tuple(names))
-    wording = words_of(text, language=language(), keep=known.kept(thing_words))
+    wording = words_of(
+        text, language=language(), keep=known.kept(thing_words), english=english_words()
+    )
     if not wording.words:
         return Reading(Request("unknown"))
     plain = delexicalised(wording, known, thing_words)

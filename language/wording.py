@@ -150,11 +150,69 @@ class Wording:
         return tuple((w.typed, w.text) for w in self.words if w.corrected)
 
 
+HEARD_AS: Mapping[str, tuple[str, frozenset[str]]] = {
+    "seen": ("scene", frozenset({"this", "that", "the", "a", "my", "our", "your", "which",
+                                 "demo", "new", "whole", "current", "every", "each", "one"})),
+    "seem": ("scene", frozenset({"this", "that", "the", "a", "demo"})),
+    "won": ("one", frozenset({"scene", "table", "number", "show", "demo", "s"})),
+    "too": ("two", frozenset({"scene", "table", "number", "show", "demo", "s"})),
+    "tree": ("three", frozenset({"scene", "table", "number", "show", "demo"})),
+}  # fmt: skip
+"""What a speech recogniser writes for a word it heard, and the words after which it is that
+word: "this seen is my desk" is "this scene", "show scene won" is "scene one"; elsewhere
+("have you seen", "I won") the word is itself."""
+
+
+DISFLUENCIES = frozenset({"um", "umm", "uh", "uhh", "uhm", "er", "erm", "ehm", "hmm", "mm", "mmm"})
+"""Sounds a speaker makes while thinking: never a word of a request, nor of a name."""
+
+
+def _fluent(words: list[Word]) -> list[Word]:
+    """The words without disfluencies: fillers ("um", "uh", "you know", "like" before "you
+    know"), and a word said twice in a row ("what what is this", "my um my night stand")."""
+    kept = [w for w in words if w.text not in DISFLUENCIES]
+    texts = [w.text for w in kept]
+    dropped: set[int] = set()
+    for k in range(len(texts) - 1):
+        asked = k > 0 and texts[k - 1] in _ASKING
+        if texts[k] == "you" and texts[k + 1] == "know" and not asked:
+            dropped |= {k, k + 1}  # "you know" as a filler, not "do you know"
+            if k > 0 and texts[k - 1] == "like":
+                dropped.add(k - 1)
+    out: list[Word] = []
+    for k, word in enumerate(kept):
+        if k in dropped:
+            continue
+        if out and out[-1].text == word.text and word.text.isalpha():
+            out[-1] = word  # the second of a word said twice: where the rest goes on
+            continue
+        out.append(word)
+    return out
+
+
+_ASKING = frozenset({"do", "did", "does", "would", "if", "not", "will", "can", "could"})
+
+
+def _heard(words: list[Word]) -> list[Word]:
+    """Words a speech recogniser mistook for their homophones, put right by the word before."""
+    for k in range(1, len(words)):
+        heard = HEARD_AS.get(words[k].text)
+        if heard is not None and words[k - 1].text in heard[1]:
+            words[k] = Word(heard[0], words[k].start, words[k].end, words[k].typed)
+    return words
+
+
 def words_of(
-    typed: str, *, language: frozenset[str], keep: Iterable[str] = (), fix: bool = True
+    typed: str,
+    *,
+    language: frozenset[str],
+    keep: Iterable[str] = (),
+    fix: bool = True,
+    english: frozenset[str] = frozenset(),
 ) -> Wording:
     """The plain words of `typed`: each typed word lowered, spelt out, typo-fixed against the
-    words of the `language` (never a word in `keep`: names and objects people use)."""
+    words of the `language` (never a word in `keep`, names and objects people use, nor one
+    of `english`: one real word is never turned into another), homophones heard put right."""
     kept = keep if isinstance(keep, frozenset) else frozenset(keep)
     words: list[Word] = []
     for match in _TOKEN.finditer(typed.replace("\u2019", "'")):
@@ -164,13 +222,14 @@ def words_of(
         for part in spelt.split(" "):
             word = SPELLINGS.get(part, part)
             fixed = word
-            if fix and " " not in spelt and word not in language and word not in kept:
+            known = word in language or word in kept or word in english
+            if fix and " " not in spelt and not known:
                 fixed = _fixed(word, language)
             words.extend(
                 Word(piece, match.start(), match.end(), match.group(), fixed != word)
                 for piece in fixed.split(" ")
             )
-    return Wording(typed, tuple(words))
+    return Wording(typed, tuple(_heard(_fluent(words))))
 
 
 def _fixed(word: str, language: frozenset[str]) -> str:
