@@ -541,7 +541,7 @@ def fit_fasttext(data: Inputs, work: Path) -> Fitted:
     settings = {
         "dim": 50,
         "epoch": 25,
-        "lr": 0.5,
+        "lr": 0.1,
         "wordNgrams": 2,
         "minn": 3,
         "maxn": 4,
@@ -1150,6 +1150,10 @@ class Run:
         except ModuleNotFoundError as missing:
             log(f"skipped {name}: its package is missing ({missing})")
             self.report["skipped"].append({"candidate": name, "why": f"missing: {missing}"})
+            return
+        except (RuntimeError, ValueError) as failed:
+            log(f"{name} failed: {failed}")
+            self.report["skipped"].append({"candidate": name, "why": f"failed: {failed}"})
             return
         for row in made:
             self.report["intent"].append(row)

@@ -9,8 +9,8 @@ from scenechat.dialogue.errors import DialogueError, ScriptError
 from scenechat.dialogue.manager import DialogueManager
 from scenechat.dialogue.script import ScriptResult, parse_script, play, read_script
 from scenechat.dialogue.turn import Match, Subsumption, Turn, TurnEvent
+from scenechat.language import understand
 from scenechat.language.request import Request
-from scenechat.language.understanding import understand
 
 __all__ = [
     "DialogueError",

@@ -23,8 +23,8 @@ from scenechat.dialogue.questions import (
 )
 from scenechat.dialogue.scene_intents import forget, teach_as, widen
 from scenechat.dialogue.turn import Turn
+from scenechat.language import bare_name
 from scenechat.language.request import Request
-from scenechat.language.understanding import ASK_BELOW, bare_name
 
 
 def answer_question(
@@ -35,18 +35,19 @@ def answer_question(
         return _chose(ctx, utterance, request, question)
     if isinstance(question, ChooseReading):
         return _chose_reading(ctx, utterance, request, question)
-    if isinstance(question, AskName) and _bare_answer(request):
+    if isinstance(question, AskName) and _bare_answer(ctx, request):
         return teach_as(ctx, utterance, bare_name(utterance))
     if request.intent not in ("yes", "no"):
         return None
     return _confirmed(ctx, utterance, question, accept=request.intent == "yes")
 
 
-def _bare_answer(request: Request) -> bool:
+def _bare_answer(ctx: Context, request: Request) -> bool:
     """An answer to "what is it?" that is only a name ("a kitchen"), not a new request."""
     if request.intent in ("unknown", "out_of_domain"):
         return True
-    return (request.intent == "teach" and request.name is None) or request.confidence < ASK_BELOW
+    unsure = request.confidence < ctx.reader.settings.ask_below
+    return (request.intent == "teach" and request.name is None) or unsure
 
 
 def _confirmed(ctx: Context, utterance: str, question: Question, *, accept: bool) -> Turn:
@@ -89,7 +90,7 @@ def _chose_reading(
     if request.intent == "no" or said in ("neither", "none", "neither of them"):
         return ctx.turn(utterance, "clarify", "All right.")
     matching = [r for r in question.readings if r.intent == request.intent]
-    if len(matching) == 1 and request.confidence >= ASK_BELOW:
+    if len(matching) == 1 and request.confidence >= ctx.reader.settings.ask_below:
         return ctx.perform(utterance, matching[0])
     return None
 

@@ -14,6 +14,12 @@ import re
 
 from scenechat.language.request import Request
 
+_SHOWN = re.compile(
+    r"\b(?:scenes?|tables?|demos?|layouts?|setups?|set-ups?|arrangements?|numbers?|examples?|"
+    r"s[123]|[123])\b",
+    re.IGNORECASE,
+)
+"""What a request to show a demo scene names: the scene, the table, a number."""
 CHANGES = frozenset({"teach", "forget", "rename", "undo", "correct", "edit"})
 """Intents that change the memory or the table."""
 LONGEST_NAME_WORDS = 6
@@ -21,11 +27,18 @@ LONGEST_NAME_WORDS = 6
 _NOT_ASKED = re.compile(
     r"\b(?:never|don'?t|do not|doesn'?t|didn'?t|not|no need|nah|nope|hate|might|may|maybe|"
     r"perhaps|later|would be|should i|shall i|could i|can i|do i|if i|wonder|forgetting|"
-    r"renaming|i forget|i forgot|i'?d never|you forgot|you forget|did you|have you|was it|ignore)\b",
+    r"renaming|i forget|i forgot|i'?d never|you forgot|you forget|did you|have you|was it|"
+    r"ignore)\b",
     re.IGNORECASE,
 )
 """Words that make a change something said about, not asked for: a negation, a hedge, a
 question about it, the person's own doing ("I forgot my keys")."""
+_POLITE_REQUEST = re.compile(
+    r"\b(?:could|can|would|will) you(?: please| kindly)?\b(?! (?:forget|rename|call|name) "
+    r"(?:it|that|this) (?:a )?(?:day|quits))|\bplease\b",
+    re.IGNORECASE,
+)
+"""A question that asks for something ("could you remove the cup?"): a request, not a doubt."""
 _IDIOMS = re.compile(
     r"\bcall it (?:a day|a night|quits|even|what you (?:like|want|will))\b", re.IGNORECASE
 )
@@ -54,24 +67,48 @@ _NO_SCENE = frozenset(
 """Nouns that end a remark, not a scene's name: "a bad idea", "a test message"."""
 
 
-def should_ask(utterance: str, request: Request, *, things: frozenset[str]) -> bool:
-    """Whether a change read from `utterance` must be confirmed before it is carried out."""
-    if request.intent not in CHANGES or (request.intent == "edit" and request.action == "show"):
+def should_ask(
+    utterance: str, request: Request, *, things: frozenset[str], clause: str | None = None
+) -> bool:
+    """Whether a change read from `utterance` (from one `clause` of it, when the reader found
+    the request there) must be confirmed before it is carried out. A change read from one
+    clause of a longer message is always confirmed: the rest may take it back ("forget the tea
+    corner? no way, I love it")."""
+    if request.intent not in CHANGES:
         return False
-    if _said_about(utterance):
+    if request.intent == "edit" and request.action == "show":
+        return _SHOWN.search(clause or utterance) is None  # "move the other one" shows nothing
+    if (clause and clause.strip() != utterance.strip()) or _said_about(utterance):
         return True
     if request.intent == "teach":
         return not plausible_name(request.name or "", things=things)
     if request.intent == "rename":
         return not _names_a_new_name(request)
+    if request.intent == "edit" and request.action == "put":
+        return not _puts_a_thing(clause or utterance, request, things=things)
     return False
+
+
+_PUTTING = re.compile(
+    r"\b(?:put|puts|place|add|set|stick|drop|bring|pop|lay|position|stand|plant|insert|"
+    r"want|need|give|get|like|make|there)\b",
+    re.IGNORECASE,
+)
+
+
+def _puts_a_thing(said: str, request: Request, *, things: frozenset[str]) -> bool:
+    """A new object is put on the table when it is asked for with a verb of putting and is a
+    kind of thing ("put a cup on B"), not "put a pin in it" or "remove a book"."""
+    words = (request.object or "").casefold().split()
+    kind = bool(words) and len(words) <= 2 and words[-1] in things
+    return kind and _PUTTING.search(said) is not None
 
 
 def _said_about(utterance: str) -> bool:
     """A change spoken of rather than asked for: negated, hedged, asked, or an idiom."""
     text = utterance.strip()
     return (
-        text.endswith("?")
+        (text.endswith("?") and _POLITE_REQUEST.search(text) is None)
         or "yes or no" in text.casefold()
         or _NOT_ASKED.search(text) is not None
         or _IDIOMS.search(text) is not None

@@ -16,7 +16,7 @@ from scenechat.dialogue.questions import Question
 from scenechat.dialogue.turn import Match, Subsumption, Turn
 from scenechat.grounding import Frame, GroundedScene, ground
 from scenechat.grounding.referring import Mention
-from scenechat.language.request import Request
+from scenechat.language import Reader, Request
 from scenechat.memory import SceneMemory
 from scenechat.reasoner import ClassTable, SceneIndividual, ranked, recognition_degrees
 
@@ -38,10 +38,13 @@ class Context:
         synonyms: Mapping[str, str],
         answer: Callable[[str], Turn],
         perform: Callable[[str, Request], Turn],
+        reader: Reader,
     ) -> None:
         """`answer` plays an utterance through the manager again (a confirmed reading);
         `perform` carries out a request already read (a reading the person chose)."""
         self.memory = memory
+        self.reader = reader
+        """How utterances are read: its settings say how sure is sure enough."""
         self.world = world
         self.synonyms = dict(synonyms)
         self.answer = answer

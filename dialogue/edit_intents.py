@@ -63,7 +63,7 @@ def _put(ctx: Context, utterance: str, request: Request) -> Turn:
         landmark_ids = landmarks
     try:
         if relation is None:
-            frame, new = with_object(ctx.world.frame, type_name)
+            frame, new = with_object(ctx.world.frame, type_name, relation=None, landmark=None)
         else:
             frame, new = added(
                 ctx.world.frame, type_name, relation=relation, landmark_ids=landmark_ids

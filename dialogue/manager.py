@@ -35,18 +35,15 @@ from scenechat.dialogue.questions import ChooseReading, ConfirmReading, ConfirmR
 from scenechat.dialogue.readings import what_it_would_do
 from scenechat.dialogue.turn import Turn, TurnEvent
 from scenechat.grounding import DEFAULT_SYNONYMS, Frame, GroundedScene, demo_frame, ground
-from scenechat.language.description import help_text
-from scenechat.language.description import things as object_words
-from scenechat.language.request import Intent, Request
-from scenechat.language.understanding import (
-    ASK_BELOW,
-    CLOSE_READINGS,
-    CONFIRM_BELOW,
+from scenechat.language import (
     MAX_UTTERANCE_CHARS,
     MEMORY_CHANGING,
+    Intent,
+    Reader,
     Reading,
+    Request,
     complete,
-    read,
+    default_reader,
 )
 from scenechat.memory import SceneMemory
 from scenechat.reasoner import Hierarchy, ScenechatError
@@ -62,7 +59,7 @@ NEEDS_NO_PERCEPTS = frozenset(
 
 
 def _help(ctx: Context, utterance: str, _: Request) -> Turn:
-    return ctx.turn(utterance, "help", help_text())
+    return ctx.turn(utterance, "help", ctx.reader.model.description.help_text())
 
 
 def _quit(ctx: Context, utterance: str, _: Request) -> Turn:
@@ -110,31 +107,32 @@ HANDLERS: Final[Mapping[Intent, Handler]] = {
 def _unclear(ctx: Context, utterance: str, reading: Reading) -> Turn | None:
     """The question to ask instead of acting on a reading that is not clear, or None.
 
-    Below `ASK_BELOW`, or with a runner-up within `CLOSE_READINGS`, the robot asks which was
-    meant; a reading that would change the memory is confirmed below `CONFIRM_BELOW` and
+    Below `ask_below`, or with a runner-up within `close_readings`, the robot asks which was
+    meant; a reading that would change the memory is confirmed below `confirm_below` and
     whenever its key words were typo-corrected."""
     request, other = reading.request, reading.runner_up
     if request.intent == "unknown" or not complete(request):
         return None  # the handler says what it needs ("a scene needs a name")
-    close = other is not None and request.confidence - other.confidence < CLOSE_READINGS
-    if other is not None and (close or request.confidence < ASK_BELOW):
+    settings = ctx.reader.settings
+    close = other is not None and request.confidence - other.confidence < settings.close_readings
+    if other is not None and (close or request.confidence < settings.ask_below):
         ctx.ask(ChooseReading((request, other)))
         reply = f"Do you want me to {what_it_would_do(request)}, or to {what_it_would_do(other)}?"
         return ctx.turn(utterance, "clarify", reply)
-    if request.confidence < ASK_BELOW:
+    if request.confidence < settings.ask_below:
         return ctx.turn(utterance, "unknown", _not_understood(request))
     if request.intent in CONFIRM_WHEN_GUESSED and request.corrected is not None:
         ctx.ask(ConfirmReading(request.corrected))
         return ctx.turn(
             utterance, "clarify", f"Did you mean \u201c{request.corrected}\u201d? (yes/no)"
         )
-    things = object_words() | {t.casefold() for t in _things(ctx.world, ctx.synonyms)}
+    things = ctx.reader.model.things | {t.casefold() for t in _things(ctx.world, ctx.synonyms)}
     if (
-        should_ask(reading.said or utterance, request, things=things)
+        should_ask(utterance, request, things=things, clause=reading.said or None)
         or (request.intent == "undo" and not ctx.changed_here())
         or (
             request.intent in MEMORY_CHANGING
-            and request.confidence < CONFIRM_BELOW
+            and request.confidence < settings.confirm_below
             and not (request.intent == "correct" and ctx.just_taught is not None)
         )
     ):  # a correction right after a teach is one undoable rename of what was just said
@@ -180,15 +178,22 @@ class DialogueManager:
         feed: Callable[[], Frame | None] | None = None,
         synonyms: Mapping[str, str] = DEFAULT_SYNONYMS,
         first_frame: Callable[[], Frame] | None = None,
+        reader: Reader | None = None,
     ) -> None:
         """`feed`, when given, is asked before every turn for newer percepts (a stream);
         `synonyms` maps the words people say to type names (mug -> Cup); `first_frame`, for a
         live source that has sent nothing yet, waits for its first frame before an utterance
-        that needs percepts (or raises a ScenechatError that becomes the turn's error)."""
+        that needs percepts (or raises a ScenechatError that becomes the turn's error);
+        `reader` reads the utterances (the package's one by default)."""
         self._first_frame = first_frame
         world = ground(frame if frame is not None else demo_frame())
         self.context = Context(
-            memory, world=world, synonyms=synonyms, answer=self._answer, perform=self._perform
+            memory,
+            world=world,
+            synonyms=synonyms,
+            answer=self._answer,
+            perform=self._perform,
+            reader=reader or default_reader(),
         )
         self.memory = memory
         self.finished = False
@@ -255,7 +260,8 @@ class DialogueManager:
         words = _TERMINAL_CODES.sub("", utterance)  # colours pasted from a terminal
         if (refusal := _unreadable(words)) is not None:
             return ctx.turn(utterance, "error", f"Sorry: {refusal}.", error=refusal)
-        reading = read(words, names=self.memory.names(), things=_things(ctx.world, ctx.synonyms))
+        things = _things(ctx.world, ctx.synonyms)
+        reading = ctx.reader.read(words, names=self.memory.names(), things=things)
         turn = self._answered(utterance, reading)
         if turn.understood is not None:  # a replayed reading says how it was understood
             return turn

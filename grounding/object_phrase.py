@@ -243,6 +243,10 @@ _ID_SHAPES = (
     re.compile(r"[A-Za-z_-]*\d[\w-]*"),  # cup_3, mug3, o10, 7
     re.compile(r"\w*_\w*"),  # any token with an underscore
 )
+_PLACE_STARTS = frozenset(
+    {p.split()[0] for p, _ in RELATION_PHRASES} | {"from", "and", "nearest", "closest"}
+)
+"""Words that may follow a side place ("on the left next to the cup"): another place."""
 _PUNCTUATION = re.compile(r"[?!.,;:\"()\[\]]")
 _HYPHENATED = (
     (re.compile(r"\b(left|right|front|back|rear|middle|center|centre)-most\b", re.I), r"\1most"),
@@ -375,10 +379,7 @@ def _side_place(low: Sequence[str], i: int) -> tuple[int, Side, bool] | None:
 
 def _ends_side_place(low: Sequence[str], j: int) -> bool:
     """Whether the word at `j` may follow a side place: another place, not a noun or "of"."""
-    if low[j] == "of":
-        return False
-    starts = {p.split()[0] for p, _ in RELATION_PHRASES} | {"from", "and", "nearest", "closest"}
-    return low[j] in starts or low[j] in _EMPTY_HEADS
+    return low[j] != "of" and (low[j] in _PLACE_STARTS or low[j] in _EMPTY_HEADS)
 
 
 # -- the core: what is left when the relation is taken off ------------------------------------
@@ -447,8 +448,8 @@ def _kept(draft: _Draft, words: list[str], i: int) -> bool:
     `draft` here."""
     word = words[i].casefold()
     last = i == len(words) - 1
-    if word in _ARTICLES and not (word == "a" and last):
-        return False  # "a" said last is an id: "the book a", "between A and C"
+    if word in _ARTICLES and not (word == "a" and last and (i > 0 or words[i] == "A")):
+        return False  # "a" said last is an id: "the book a", "A", "between A and C"
     if word.isdigit() and not last:  # "the 2 cups"; a digit said last is an id ("cup 2")
         draft.count = int(word)
         return False

@@ -12,9 +12,8 @@ from __future__ import annotations
 import re
 import textwrap
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import cache
 from importlib import resources
 from typing import Any, cast
 
@@ -53,29 +52,50 @@ class Form:
     examples: tuple[Example, ...]
 
 
-@cache
-def language_text() -> str:
-    """language.toml as written (what a cache of things built from it is keyed by)."""
-    return resources.files("scenechat.language").joinpath("language.toml").read_text("utf-8")
+@dataclass(frozen=True, slots=True)
+class Description:
+    """The language as one value: its forms (with their examples), the words for things, and
+    the text it was read from (what anything built from it is keyed by)."""
 
-
-@cache
-def _description() -> Mapping[str, Any]:
-    text = language_text()
-    return tomllib.loads(text)
-
-
-@cache
-def forms() -> tuple[Form, ...]:
-    """Every form of the language, in the order help lists them."""
-    return tuple(_form(entry) for entry in _description()["form"])
-
-
-@cache
-def things() -> frozenset[str]:
+    text: str
+    forms: tuple[Form, ...]
+    things: frozenset[str]
     """Words for what stands on a table ("kettle", "stapler"): read as an object wherever
     they are said, and what makes "where is the kettle" a question about the table."""
-    return frozenset(str(word).casefold() for word in _description().get("things", ()))
+
+    @classmethod
+    def parse(cls, text: str) -> Description:
+        """The description in `text` (language.toml), checked: a bad form or slot is refused."""
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as error:
+            raise LanguageSourceError(f"language.toml: not TOML ({error})") from error
+        forms = tuple(_form(entry) for entry in data.get("form", ()))
+        things = frozenset(str(word).casefold() for word in data.get("things", ()))
+        return cls(text=text, forms=forms, things=things)
+
+    @classmethod
+    def shipped(cls) -> Description:
+        """The package's own language.toml."""
+        return cls.parse(shipped_text())
+
+    def form(self, form_id: str) -> Form | None:
+        return next((f for f in self.forms if f.id == form_id), None)
+
+    def help_text(self) -> str:
+        """What `help` says: each form's phrasings and what it does."""
+        return help_text(self.forms)
+
+    def readme_table(self) -> str:
+        return readme_table(self.forms)
+
+    def completions(self) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        return completions(self.forms)
+
+
+def shipped_text() -> str:
+    """language.toml as the package ships it."""
+    return resources.files("scenechat.language").joinpath("language.toml").read_text("utf-8")
 
 
 def _form(entry: Mapping[str, Any]) -> Form:
@@ -115,10 +135,10 @@ def example(marked: str, *, batch: str = "") -> Example:
     return Example(text=text, slots=slots, marked=marked, batch=batch)
 
 
-def help_text() -> str:
+def help_text(forms: Sequence[Form]) -> str:
     """What `help` says: each form's phrasings and what it does, from the one description."""
     lines = ["I understand:"]
-    for form in forms():
+    for form in forms:
         if form.say:
             line = f"{' / '.join(form.say)}: {form.does}"
             lines += textwrap.wrap(line, width=96, initial_indent="  ", subsequent_indent="      ")
@@ -130,21 +150,21 @@ def help_text() -> str:
     return "\n".join([*lines, *textwrap.wrap(closing, width=96)])
 
 
-def readme_table() -> str:
+def readme_table(forms: Sequence[Form]) -> str:
     """The README's table of what scenechat understands, in markdown, from the same forms."""
     rows = ["| say | intent | does |", "|---|---|---|"]
-    for form in forms():
+    for form in forms:
         if form.say:
             said = ", ".join(f"`{s}`" for s in form.say)
             rows.append(f"| {said} | `{form.intent}` | {form.does} |")
     return "\n".join(rows)
 
 
-def completions() -> tuple[tuple[str, ...], tuple[str, ...]]:
+def completions(forms: Sequence[Form]) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(phrases after which scene names complete, phrases after which objects complete)."""
     scene: list[str] = []
     table: list[str] = []
-    for form in forms():
+    for form in forms:
         about_objects = form.intent in ("locate", "edit")
         (table if about_objects else scene).extend(form.complete)
     return tuple(dict.fromkeys(scene)), tuple(dict.fromkeys(table))

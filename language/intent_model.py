@@ -14,7 +14,6 @@ import math
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -48,10 +47,8 @@ def features(plain: str) -> Counter[str]:
     return counts
 
 
-@lru_cache(maxsize=16_384)
 def _word_features(word: str) -> tuple[str, ...]:
-    """A word and its character grams (with word boundaries): the same words come again and
-    again, so they are spelt out once."""
+    """A word and its character grams (with word boundaries)."""
     padded = f" {word} "
     grams = (
         "c:" + padded[i : i + n] for n in CHAR_GRAMS for i in range(max(1, len(padded) - n + 1))

@@ -10,10 +10,10 @@ against the names the robot has learned.
 
 from __future__ import annotations
 
-from collections.abc import Collection
+from collections.abc import Collection, Sequence
 from dataclasses import replace
 
-from scenechat.language.description import Form, forms
+from scenechat.language.description import Form
 from scenechat.language.reading_model import Names
 from scenechat.language.request import Intent
 from scenechat.language.slot_reading import SlotReading, trimmed
@@ -185,6 +185,7 @@ def with_names_said(
     *,
     spans: Spans,
     intents: Collection[Intent],
+    forms: Sequence[Form],
 ) -> dict[str, SlotReading]:
     """For likely intents about learned scenes that no template could read, the learned names
     the utterance says, in order: "I wonder how close this is to the library" compares with
@@ -194,7 +195,7 @@ def with_names_said(
         return slot_readings
     mended = dict(slot_readings)
     for intent in wanted:
-        form = _form(NAMES_SAID_FORMS[intent][len(spans) - 1])
+        form = _form(forms, NAMES_SAID_FORMS[intent][len(spans) - 1])
         if form is None:
             continue
         said = [clean_name(wording.span(first, last)) for first, last in spans]
@@ -214,12 +215,13 @@ def renamed_after_name(
     *,
     spans: Spans,
     intents: Collection[Intent],
+    forms: Sequence[Form],
 ) -> dict[str, SlotReading]:
     """A likely rename no template read, of the one learned name it says, to what follows the
     first of `RENAMED_TO` after it: "I'd rather the reading corner were called the book nook"."""
     if "rename" not in intents or "rename" in slot_readings:
         return slot_readings
-    form = _form("rename")
+    form = _form(forms, "rename")
     if len(spans) != 1 or form is None:
         return slot_readings
     first, last = spans[0]
@@ -243,8 +245,8 @@ def _without_leading(words: list[str], drop: frozenset[str]) -> list[str]:
     return words
 
 
-def _form(form_id: str) -> Form | None:
-    return next((f for f in forms() if f.id == form_id), None)
+def _form(forms: Sequence[Form], form_id: str) -> Form | None:
+    return next((f for f in forms if f.id == form_id), None)
 
 
 def _known_ending(said: str, known: Names) -> str | None:

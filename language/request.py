@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Literal, get_args
 
+from scenechat.grounding.object_phrase import ObjectPhrase
+
 Intent = Literal[
     "teach",
     "recognise",
@@ -77,6 +79,9 @@ class Request:
     region: str | None = None
     """A side of the table ("what is on the left side of the table?"): left, right, front,
     back or middle."""
+    object_phrase: ObjectPhrase | None = None
+    """`object` read as a phrase: its kind, id, side, order, landmark, pronoun."""
+    landmark_phrase: ObjectPhrase | None = None
     missing: bool = False
     confidence: float = 1.0
     corrected: str | None = None

@@ -10,9 +10,10 @@ step (`grounded`): the learned names first (name_grounding.py), then
 from __future__ import annotations
 
 import re
-from collections.abc import Collection
+from collections.abc import Collection, Sequence
 from dataclasses import replace
 
+from scenechat.language.description import Form
 from scenechat.language.name_grounding import (
     after_lead_ins,
     ending_in_names,
@@ -38,6 +39,7 @@ def grounded(
     language: frozenset[str],
     about: Collection[Intent],
     likely: Collection[Intent],
+    forms: Sequence[Form],
 ) -> dict[str, SlotReading]:
     """The templates' readings with their slots resolved against what exists, every step
     below in turn; `about` are the intents about learned scenes, `likely` those to read."""
@@ -48,8 +50,8 @@ def grounded(
     readings = after_lead_ins(readings, known, language=language)
     spans = learned_spans(wording, known)
     readings = snapped_to_names(readings, wording, known, spans=spans, about=about)
-    readings = with_names_said(readings, wording, spans=spans, intents=likely)
-    return renamed_after_name(readings, wording, spans=spans, intents=likely)
+    readings = with_names_said(readings, wording, spans=spans, intents=likely, forms=forms)
+    return renamed_after_name(readings, wording, spans=spans, intents=likely, forms=forms)
 
 
 THIS_TABLE = frozenset(
@@ -128,7 +130,7 @@ def _cut_to_things(said: str, things: frozenset[str], language: frozenset[str]) 
 
 
 _MODIFIER_TAIL = re.compile(
-    r"(?:on|to|at|in|from|towards?|nearest|closest)?\s*(?:the\s+)?(?:very\s+|far\s+)?"
+    r"(?:on|to|at|in|from|towards?|nearest|closest)\s+(?:the\s+)?(?:very\s+|far\s+)?"
     r"(?:left|right|middle|centre|center|front|back|end|rear|side)\b"
 )
 """What may follow the thing in an object phrase and picks it out: a side or an end ("the book

@@ -14,13 +14,13 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from scenechat.language.description import FREE_SLOTS, Form, things
+from scenechat.language.description import FREE_SLOTS, Form
 from scenechat.language.slot_templates import (
     ARTICLES,
     DEMONSTRATIVES,
     TAIL,
     Template,
-    templates,
+    Templates,
 )
 from scenechat.language.slot_values import word_slot
 from scenechat.language.wording import Wording
@@ -134,7 +134,12 @@ class SlotReading:
 
 
 def read_slots(
-    wording: Wording, intents: Sequence[str], *, language: frozenset[str]
+    wording: Wording,
+    intents: Sequence[str],
+    *,
+    language: frozenset[str],
+    templates: Templates,
+    things: frozenset[str],
 ) -> dict[str, SlotReading]:
     """For each of `intents`, the best template reading of the utterance (if any matched):
     the one with most of its own words, less the `language` words its free slots took."""
@@ -144,7 +149,7 @@ def read_slots(
     present = frozenset(text.split())
     best: dict[str, SlotReading] = {}
     for intent in intents:
-        known = templates().get(intent)
+        known = templates.get(intent)
         reading = _best_reading(
             wording,
             known.candidates(present) if known is not None else [],
@@ -153,6 +158,8 @@ def read_slots(
             kept,
             present=present,
             language=language,
+            templates=templates,
+            objects=things,
         )
         if reading is not None:
             best[intent] = reading
@@ -168,15 +175,16 @@ def _best_reading(
     *,
     present: frozenset[str],
     language: frozenset[str],
+    templates: Templates,
+    objects: frozenset[str],
 ) -> SlotReading | None:
     best: SlotReading | None = None
-    objects = things()
     for template in candidates:
         if best is not None and best.fit >= template.literal_words:
             break  # most specific first: no later template can fit better
         if not template.needs <= present:
             continue
-        match = template.pattern.fullmatch(text)
+        match = templates.pattern(template).fullmatch(text)
         if match is None:
             continue
         slots = _slots(wording, match, starts, kept)

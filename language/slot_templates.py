@@ -3,21 +3,23 @@
 "forget the [cafe](name)" becomes the template `forget (the) {name}`: articles optional,
 anything before it allowed ("ok robot, could you forget the cafe"). A template keeps its
 expression's source and compiles it the first time an utterance has all its own words; the
-warm-up thread compiles the rest (`compile_all`). Reading an utterance with them is
+warm-up thread compiles the rest (`Templates.compile_all`). Reading an utterance with them is
 slot_reading.py.
 """
 
 from __future__ import annotations
 
 import re
-import threading
 import time
 from collections import Counter
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import cache
+from typing import Any
 
-from scenechat.language.description import FREE_SLOTS, Form, forms
+import numpy as np
+import numpy.typing as npt
+
+from scenechat.language.description import FREE_SLOTS, Form
 from scenechat.language.slot_values import SLOT_PATTERNS
 from scenechat.language.wording import words_of
 
@@ -40,15 +42,6 @@ class Template:
     literal_words: int
     needs: frozenset[str]
     """Its own words: a template is tried only on an utterance that has them all."""
-
-    @property
-    def pattern(self) -> re.Pattern[str]:
-        return _regex(self.source)
-
-
-@cache
-def _regex(source: str) -> re.Pattern[str]:
-    return re.compile(source)
 
 
 INDEFINITE = ("a", "an", "another", "some", "one more")
@@ -109,25 +102,57 @@ def _template_source(form: Form, marked: str) -> tuple[str, int, frozenset[str]]
     return "".join(pieces), literal, frozenset(needs)
 
 
-_COMPILING = threading.Lock()
+class Templates:
+    """Every intent's templates, the most specific first. Each expression is compiled the first
+    time an utterance is tried against it, and kept here."""
 
+    def __init__(self, forms: Sequence[Form], *, made: Sequence[Template] | None = None) -> None:
+        """The templates of `forms`' examples, or the `made` ones (as `arrays` kept them)."""
+        templates = _made(forms) if made is None else list(made)
+        self.by_intent: dict[str, IntentTemplates] = _by_intent(templates)
+        self._patterns: dict[str, re.Pattern[str]] = {}
 
-def templates() -> dict[str, IntentTemplates]:
-    """Every intent's templates, the most specific first (compiled once, by one thread)."""
-    with _COMPILING:
-        return _compiled()
+    def arrays(self) -> dict[str, npt.NDArray[Any]]:
+        """The templates as plain arrays (what `from_arrays` reads back, in milliseconds
+        rather than the seconds making them from the examples takes)."""
+        made = [t for known in self.by_intent.values() for t in known.ordered]
+        return {
+            "form": np.array([t.form.id for t in made], dtype=str),
+            "source": np.array([t.source for t in made], dtype=str),
+            "literal": np.array([t.literal_words for t in made], dtype=np.int64),
+            "needs": np.array([" ".join(sorted(t.needs)) for t in made], dtype=str),
+        }
 
+    @classmethod
+    def from_arrays(cls, forms: Sequence[Form], saved: Mapping[str, npt.NDArray[Any]]) -> Templates:
+        by_id = {form.id: form for form in forms}
+        made = [
+            Template(by_id[str(f)], str(source), int(literal), frozenset(str(needs).split()))
+            for f, source, literal, needs in zip(
+                saved["form"], saved["source"], saved["literal"], saved["needs"], strict=True
+            )
+        ]
+        return cls(forms, made=made)
 
-def compile_all() -> None:
-    """Compile every template's expression ahead of need (the warm-up thread does this once
-    the reader can answer: an utterance typed meanwhile compiles the few it needs itself).
-    It pauses every few templates, so that the conversation's own thread (and rerun's import)
-    are never kept waiting for the interpreter lock by this work nobody waits for."""
-    for known in templates().values():
-        for k, template in enumerate(known.ordered):
-            _regex(template.source)
-            if k % COMPILED_BETWEEN_PAUSES == 0:
-                time.sleep(COMPILE_PAUSE_S)
+    def get(self, intent: str) -> IntentTemplates | None:
+        return self.by_intent.get(intent)
+
+    def pattern(self, template: Template) -> re.Pattern[str]:
+        found = self._patterns.get(template.source)
+        if found is None:  # two threads may both compile it: the same expression either way
+            found = self._patterns[template.source] = re.compile(template.source)
+        return found
+
+    def compile_all(self) -> None:
+        """Compile every template's expression ahead of need (the warm-up thread does this once
+        the reader can answer: an utterance typed meanwhile compiles the few it needs). It
+        pauses every few templates, so that the conversation's own thread (and rerun's import)
+        are never kept waiting for the interpreter lock by this work nobody waits for."""
+        for known in self.by_intent.values():
+            for k, template in enumerate(known.ordered):
+                self.pattern(template)
+                if k % COMPILED_BETWEEN_PAUSES == 0:
+                    time.sleep(COMPILE_PAUSE_S)
 
 
 COMPILED_BETWEEN_PAUSES = 10
@@ -165,16 +190,19 @@ def _indexed(ordered: list[Template]) -> IntentTemplates:
     )
 
 
-@cache
-def _compiled() -> dict[str, IntentTemplates]:
+def _made(forms: Sequence[Form]) -> list[Template]:
     found: dict[tuple[str, str], Template] = {}
-    for form in forms():
+    for form in forms:
         for example in form.examples:
             source = _template_source(form, example.marked)
             if source is not None and (form.id, source[0]) not in found:
                 pattern, literal, needs = source
                 found[(form.id, pattern)] = Template(form, pattern, literal, needs)
+    return list(found.values())
+
+
+def _by_intent(templates: Sequence[Template]) -> dict[str, IntentTemplates]:
     by_intent: dict[str, list[Template]] = {}
-    for made in sorted(found.values(), key=lambda t: -t.literal_words):
+    for made in sorted(templates, key=lambda t: -t.literal_words):
         by_intent.setdefault(made.form.intent, []).append(made)
     return {intent: _indexed(made) for intent, made in by_intent.items()}

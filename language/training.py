@@ -12,7 +12,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from scenechat.language import reading_model, weights_cache
+from scenechat.language import weights_cache
+from scenechat.language.language_model import LanguageModel
 
 
 def train() -> list[Path]:
@@ -24,8 +25,8 @@ def train() -> list[Path]:
     before = os.environ.get("SCENECHAT_CACHE_DIR")
     os.environ["SCENECHAT_CACHE_DIR"] = str(folder)  # where the builders below save
     try:
-        reading_model.model()
-        reading_model.linear()
+        model = LanguageModel.shipped()
+        _ = model.neighbours, model.linear, model.vocabulary, model.templates
     finally:
         if before is None:
             del os.environ["SCENECHAT_CACHE_DIR"]
@@ -39,4 +40,4 @@ def train() -> list[Path]:
 
 def shipped_keys() -> dict[str, str]:
     """The keys the current language and code need, by kind (what the shipped files must be)."""
-    return reading_model.trained_keys()
+    return LanguageModel.shipped().trained_keys()

@@ -12,7 +12,6 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from functools import lru_cache
 
 _TOKEN = re.compile(r"\d+(?:\.\d+)?(?=[^\W\d_])|[^\W_]+(?:['\u2019.-][^\W_]+)*", re.UNICODE)
 """Words, with a number written against its unit ("10cm") taken as two words."""
@@ -209,11 +208,14 @@ def words_of(
     keep: Iterable[str] = (),
     fix: bool = True,
     english: frozenset[str] = frozenset(),
+    ordered: tuple[str, ...] = (),
 ) -> Wording:
     """The plain words of `typed`: each typed word lowered, spelt out, typo-fixed against the
     words of the `language` (never a word in `keep`, names and objects people use, nor one
-    of `english`: one real word is never turned into another), homophones heard put right."""
+    of `english`: one real word is never turned into another), homophones heard put right.
+    `ordered` is the language in a fixed order (`in_order`), when the caller keeps it."""
     kept = keep if isinstance(keep, frozenset) else frozenset(keep)
+    choices: tuple[str, ...] | None = ordered or None
     words: list[Word] = []
     for match in _TOKEN.finditer(typed.replace("\u2019", "'")):
         raw = match.group().casefold()
@@ -224,7 +226,9 @@ def words_of(
             fixed = word
             known = word in language or word in kept or word in english
             if fix and " " not in spelt and not known:
-                fixed = _fixed(word, language)
+                if choices is None:
+                    choices = in_order(language)
+                fixed = _fixed(word, choices)
             words.extend(
                 Word(piece, match.start(), match.end(), match.group(), fixed != word)
                 for piece in fixed.split(" ")
@@ -232,7 +236,7 @@ def words_of(
     return Wording(typed, tuple(_heard(_fluent(words))))
 
 
-def _fixed(word: str, language: frozenset[str]) -> str:
+def _fixed(word: str, language: tuple[str, ...]) -> str:
     """`word`, or the word of the language it is a typo of."""
     if len(word) < 3 or word.isdigit() or not word.isalpha():
         return word
@@ -241,7 +245,7 @@ def _fixed(word: str, language: frozenset[str]) -> str:
 
     cutoff = TYPO_SCORE if len(word) > SHORT_WORD else SHORT_TYPO_SCORE
     found = process.extract(
-        word, _in_order(language), scorer=OSA.normalized_similarity, score_cutoff=cutoff,
+        word, language, scorer=OSA.normalized_similarity, score_cutoff=cutoff,
         limit=None,
     )  # fmt: skip
     fits = [(score, str(candidate)) for candidate, score, _ in found if _typo_of(word, candidate)]
@@ -255,8 +259,7 @@ def _typo_of(word: str, candidate: str) -> bool:
     return is_slip(word, candidate) or (len(word) > SHORT_WORD and not _other_key(word, candidate))
 
 
-@lru_cache(maxsize=4)
-def _in_order(language: frozenset[str]) -> tuple[str, ...]:
+def in_order(language: frozenset[str]) -> tuple[str, ...]:
     """The language's words in one order: which of two equally close words a typo is read
     as must not depend on how a set happened to be laid out in this process."""
     return tuple(sorted(language))

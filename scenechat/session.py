@@ -32,7 +32,7 @@ from scenechat.grounding.zenoh_source import (
     ZenohFrameSource,
     domain_id_from_env,
 )
-from scenechat.language.reading_model import warm_up
+from scenechat.language import default_reader
 from scenechat.memory import SceneMemory
 from scenechat.viz.recorder import Recorder, open_recorder
 
@@ -77,7 +77,7 @@ class Session:
         the other front ends at once. Until it is called, nothing is recorded."""
         if not self._ready:
             self._ready = True
-            warm_up()
+            default_reader().warm_up()
             if self.recorder is not None:
                 self.recorder.begin()
 

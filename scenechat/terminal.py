@@ -16,9 +16,9 @@ from prompt_toolkit.completion import CompleteEvent, Completer, Completion
 from prompt_toolkit.document import Document
 from prompt_toolkit.history import FileHistory, InMemoryHistory
 
-from scenechat.language.description import completions
+from scenechat.language import default_reader
 
-PHRASES, TABLE_PHRASES = completions()
+PHRASES, TABLE_PHRASES = default_reader().model.description.completions()
 """From the one description of the language: phrases after which scene names complete, and
 phrases about the table, after which the objects on it (ids and type words) complete."""
 

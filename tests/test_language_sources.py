@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from scenechat.language import sources, weights_cache
-from scenechat.language.description import forms
+from scenechat.language.description import Description
 from scenechat.language.errors import LanguageSourceError
 from scenechat.language.training import shipped_keys
 
@@ -27,16 +27,17 @@ def test_the_shipped_trained_files_are_those_of_this_language() -> None:
 
 
 def test_every_batch_names_its_writer_and_style_and_uses_known_forms() -> None:
-    ids = {form.id for form in forms()}
+    ids = {form.id for form in Description.shipped().forms}
     batches = sources.load_batches()
     assert len(batches) >= 4
     for batch in batches:
-        assert batch.writer and batch.style, batch.name
+        assert batch.writer, batch.name
+        assert batch.style, batch.name
         assert set(batch.lines) <= ids, batch.name
 
 
 def test_every_example_keeps_the_batch_it_came_from() -> None:
-    marked = {ex.batch for form in forms() for ex in form.examples}
+    marked = {ex.batch for form in Description.shipped().forms for ex in form.examples}
     assert marked == {batch.name for batch in sources.load_batches()}
 
 
@@ -51,4 +52,6 @@ def test_a_batch_naming_a_form_that_does_not_exist_is_refused_with_its_name(
 
 def test_the_built_file_reads_back_as_toml() -> None:
     built = tomllib.loads(sources.built_text())
-    assert [form["id"] for form in built["form"]] == [form.id for form in forms()]
+    assert [form["id"] for form in built["form"]] == [
+        form.id for form in Description.shipped().forms
+    ]

@@ -363,9 +363,11 @@ def test_regions_of_s2() -> None:
     assert resolve_region(world, "left") == (("B", 1.0),)
     assert resolve_region(world, "right") == (("D", 1.0),)
     ((front, degree),) = resolve_region(world, "front")
-    assert (front, degree) == ("C", pytest.approx(0.02 / 0.3))
+    assert front == "C"
+    assert degree == pytest.approx(0.02 / 0.3)
     ((middle, degree),) = resolve_region(world, "middle")
-    assert (middle, degree) == ("C", pytest.approx(1 - 0.02 / 0.3))
+    assert middle == "C"
+    assert degree == pytest.approx(1 - 0.02 / 0.3)
     with pytest.raises(ValueError, match="no region"):
         resolve_region(world, "top")
 

@@ -13,15 +13,19 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from bench.understanding import corpus, evaluate, names_for
 from scenechat.dialogue import DialogueManager
 from scenechat.dialogue.manager import HANDLERS
 from scenechat.grounding import demo_frame
-from scenechat.language.description import completions, forms, help_text, readme_table
+from scenechat.language import default_reader
+from scenechat.language.evaluation import corpus, evaluate_lines, learned_names
 from scenechat.language.name_grounding import _after_lead_in
+from scenechat.language.reader import read
 from scenechat.language.request import INTENTS, Request
 from scenechat.language.slot_grounding import _cut_to_things, names_a_thing
-from scenechat.language.understanding import CONFIRM_BELOW, read, refused
+from scenechat.language.understanding import refused
+
+DESCRIPTION = default_reader().model.description
+CONFIRM_BELOW = default_reader().settings.confirm_below
 from scenechat.memory import IN_MEMORY, SceneMemory
 
 README = Path(__file__).resolve().parent.parent / "README.md"
@@ -35,31 +39,31 @@ def test_the_readme_table_is_the_language_description() -> None:
         r"<!-- generated from language/language.toml.*?-->\n(.*?)\n<!-- end", text, re.S
     )
     assert found is not None, "the README lost its generated table"
-    assert found.group(1) == readme_table()
+    assert found.group(1) == DESCRIPTION.readme_table()
 
 
 def test_help_and_completion_come_from_the_same_forms() -> None:
-    said = help_text()
-    for form in forms():
+    said = DESCRIPTION.help_text()
+    for form in DESCRIPTION.forms:
         for phrase in form.say:
             assert phrase in said
-    scene_phrases, table_phrases = completions()
+    scene_phrases, table_phrases = DESCRIPTION.completions()
     assert "this is a " in scene_phrases
     assert "where is the " in table_phrases
 
 
 def test_every_intent_has_examples_and_every_example_reads_as_its_own_intent() -> None:
-    intents = {form.intent for form in forms() if form.examples}
+    intents = {form.intent for form in DESCRIPTION.forms if form.examples}
     assert intents == set(INTENTS) - {"unknown"}
     misread = [
         (ex.text, form.intent, got.intent)
-        for form in forms()
+        for form in DESCRIPTION.forms
         for ex in form.examples
         if form.intent != "out_of_domain"
         and (got := read(ex.text, names=SCENES, things=THINGS).request).intent
         not in (form.intent, "unknown")
     ]
-    assert len(misread) / sum(len(f.examples) for f in forms()) < 0.03, misread[:20]
+    assert len(misread) / sum(len(f.examples) for f in DESCRIPTION.forms) < 0.03, misread[:20]
 
 
 @pytest.mark.parametrize(
@@ -320,7 +324,10 @@ purpose. test2 has been read while working since; test and test3 have not."""
 
 @pytest.mark.parametrize("corpus_name", ["test", "test2", "test3"])
 def test_accuracy_on_the_corpora_written_apart_does_not_fall(corpus_name: str) -> None:
-    figures = evaluate(corpus(corpus_name), names=names_for(corpus_name)).summary()
+    reader = default_reader()
+    figures = evaluate_lines(
+        reader, corpus(corpus_name), names=learned_names(corpus_name)
+    ).summary()
     for key, floor in HELD_OUT_FLOOR[corpus_name].items():
         assert figures[key] >= floor, (key, figures[key])
     for key, ceiling in HELD_OUT_CEILING[corpus_name].items():
@@ -329,7 +336,7 @@ def test_accuracy_on_the_corpora_written_apart_does_not_fall(corpus_name: str) -
 
 _READ_LINES = """
 import json
-from scenechat.language.understanding import read
+from scenechat.language import read
 lines = ["happy new year", "wehre is teh cup", "thsi is a reading nook", "forgt the cafe"]
 requests = [read(t, names=["cafe"]).request for t in lines]
 print(json.dumps([(r.intent, r.slots()) for r in requests]))
@@ -369,20 +376,21 @@ def test_the_benchmark_counts_out_of_domain_lines_refused_and_acted_on() -> None
         {"text": "what do you see", "intent": "out_of_domain", "slots": {}},
         {"text": "what do you see", "intent": "describe", "slots": {}},
     ]
-    figures = evaluate(lines, names=[]).summary()
+    figures = evaluate_lines(default_reader(), lines, names=[]).summary()
     assert figures["out_of_domain_refused"] == 0.5
     assert figures["out_of_domain_acted_on"] == 0.5
     assert figures["intent_accuracy"] == pytest.approx(2 / 3)
 
 
 _COMPILED_FOR_ONE = """
-from scenechat.language import slot_templates
-from scenechat.language.understanding import read
-assert read("forget the cafe", names=["cafe"]).request.name == "cafe"
-compiled = slot_templates._regex.cache_info().currsize
-known = sum(len(t.ordered) for t in slot_templates.templates().values())
-slot_templates.compile_all()
-print(compiled, known, slot_templates._regex.cache_info().currsize)
+from scenechat.language import default_reader
+reader = default_reader()
+assert reader.read("forget the cafe", names=["cafe"]).request.name == "cafe"
+templates = reader.model.templates
+compiled = len(templates._patterns)
+known = sum(len(t.ordered) for t in templates.by_intent.values())
+templates.compile_all()
+print(compiled, known, len(templates._patterns))
 """
 
 
