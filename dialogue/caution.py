@@ -11,6 +11,7 @@ otherwise the robot asks "Shall I ...? (yes/no)", and a question changes nothing
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 
 from scenechat.language.request import Request
 
@@ -80,13 +81,8 @@ def should_ask(
         return _SHOWN.search(clause or utterance) is None  # "move the other one" shows nothing
     if (clause and clause.strip() != utterance.strip()) or _said_about(utterance):
         return True
-    if request.intent == "teach":
-        return not plausible_name(request.name or "", things=things)
-    if request.intent == "rename":
-        return not _names_a_new_name(request)
-    if request.intent == "edit" and request.action == "put":
-        return not _puts_a_thing(clause or utterance, request, things=things)
-    return False
+    unlike = _UNLIKE.get((request.intent, request.action))
+    return unlike is not None and unlike(clause or utterance, request, things)
 
 
 _PUTTING = re.compile(
@@ -126,6 +122,26 @@ def plausible_name(name: str, *, things: frozenset[str] = frozenset()) -> bool:
     if (len(words) == 1 and words[0] in _VERDICTS) or words[-1] in _NO_SCENE:
         return False
     return not all(word in things for word in words)
+
+
+def _unlike_a_name(_: str, request: Request, things: frozenset[str]) -> bool:
+    return not plausible_name(request.name or "", things=things)
+
+
+def _unlike_a_rename(_: str, request: Request, __: frozenset[str]) -> bool:
+    return not _names_a_new_name(request)
+
+
+def _unlike_a_put(said: str, request: Request, things: frozenset[str]) -> bool:
+    return not _puts_a_thing(said, request, things=things)
+
+
+_UNLIKE: dict[tuple[str, str | None], Callable[[str, Request, frozenset[str]], bool]] = {
+    ("teach", None): _unlike_a_name,
+    ("rename", None): _unlike_a_rename,
+    ("edit", "put"): _unlike_a_put,
+}
+"""For each change, whether what it names does not read as what it should be."""
 
 
 def _names_a_new_name(request: Request) -> bool:

@@ -6,6 +6,8 @@ short phrase for each reading; it names the slots as the person said them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from scenechat.language.request import Request
 
 
@@ -13,20 +15,19 @@ def what_it_would_do(request: Request) -> str:
     """ "learn this as 'tea corner'": the reading, as the object of "Do you want me to ..."."""
     if request.intent in _ABOUT_SCENES:
         return _about_scenes(request)
-    if request.intent == "locate":
-        return _locate(request)
-    if request.intent == "describe" and request.object:
-        return f"tell you about the {request.object}"
-    if request.intent == "edit":
-        return _edit(request)
-    if request.intent == "check":
-        place = (request.relation or "near").replace("_", " ")
-        return f"check whether the {request.object} is {place} the {request.landmark}"
-    if request.intent == "correct":
-        return f"call the scene I just learned {request.new_name!r} instead"
-    if request.intent == "deny":
-        return "learn what this is instead"
+    phrase = _PHRASED.get(request.intent)
+    if phrase is not None:
+        return phrase(request)
     return _SLOTLESS.get(request.intent, "do that")
+
+
+def _check(request: Request) -> str:
+    place = (request.relation or "near").replace("_", " ")
+    return f"check whether the {request.object} is {place} the {request.landmark}"
+
+
+def _describe(request: Request) -> str:
+    return f"tell you about the {request.object}" if request.object else "describe the table"
 
 
 _ABOUT_SCENES = frozenset({"teach", "similarity", "explain", "forget", "rename"})
@@ -68,15 +69,15 @@ def _locate(request: Request) -> str:
 
 
 def _edit(request: Request) -> str:
-    if request.action == "show":
-        return f"show the paper's scene {request.scene_number}"
-    if request.action == "put":
-        return f"put a {request.object} on the demo table"
-    if request.action == "remove":
-        return f"take the {request.object} off the demo table"
-    if request.action == "swap":
-        other = f" and the {request.landmark}" if request.landmark else ""
-        return f"swap the {request.object}{other}"
+    simple = {
+        "show": f"show the paper's scene {request.scene_number}",
+        "put": f"put a {request.object} on the demo table",
+        "remove": f"take the {request.object} off the demo table",
+        "swap": f"swap the {request.object}"
+        + (f" and the {request.landmark}" if request.landmark else ""),
+    }
+    if request.action in simple:
+        return simple[request.action]
     if request.landmark:
         place = {"closer_to": "closer to", "away_from": "away from"}.get(
             request.relation or "near", (request.relation or "near").replace("_", " ")
@@ -85,3 +86,13 @@ def _edit(request: Request) -> str:
     if request.direction:
         return f"move the {request.object} {request.direction}"
     return f"move the {request.object}"
+
+
+_PHRASED: dict[str, Callable[[Request], str]] = {
+    "locate": _locate,
+    "edit": _edit,
+    "check": _check,
+    "describe": _describe,
+    "correct": lambda r: f"call the scene I just learned {r.new_name!r} instead",
+    "deny": lambda _: "learn what this is instead",
+}

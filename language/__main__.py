@@ -31,9 +31,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"wrote {build()}")
         return 0
     if args.command == "table":
-        from scenechat.language.description import readme_table  # noqa: PLC0415
+        from scenechat.language.description import Description  # noqa: PLC0415
 
-        print(readme_table())
+        print(Description.shipped().readme_table())
         return 0
     if args.command == "train":
         from scenechat.language.training import train  # noqa: PLC0415

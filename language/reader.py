@@ -34,7 +34,7 @@ from scenechat.language.english import english_words
 from scenechat.language.intent_model import Scores
 from scenechat.language.language_model import LanguageModel
 from scenechat.language.reading_model import THING, Names, delexicalised
-from scenechat.language.request import Intent, Request
+from scenechat.language.request import INTENTS, Intent, Request
 from scenechat.language.settings import ReaderSettings
 from scenechat.language.slot_grounding import grounded, names_a_thing
 from scenechat.language.slot_reading import SlotReading, read_slots
@@ -151,7 +151,7 @@ class Reader:
             known,
             things=things,
             language=model.vocabulary,
-            about=settings.about_learned.keys(),
+            about=tuple(i for i in INTENTS if i in settings.about_learned),
             likely=likely,
             forms=model.description.forms,
         )

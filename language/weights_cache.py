@@ -83,7 +83,10 @@ def save_arrays(kind: str, key: str, arrays: Mapping[str, npt.NDArray[Any]]) -> 
         folder.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
         with os.fdopen(handle, "wb") as out:
-            (np.savez_compressed if folder == SHIPPED else np.savez)(out, **arrays)
+            if folder == SHIPPED:
+                np.savez_compressed(out, allow_pickle=False, **arrays)
+            else:
+                np.savez(out, allow_pickle=False, **arrays)
         os.replace(temporary, folder / f"{kind}-{key}.npz")
         _prune(folder, kind)
     except (OSError, ValueError):

@@ -17,10 +17,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from scenechat.language import linear_model, reading_model, weights_cache
+from scenechat.language import linear_model, understand, weights_cache
+from scenechat.language.description import Description
 from scenechat.language.intent_model import IntentModel
+from scenechat.language.language_model import LanguageModel
 from scenechat.language.request import Intent
-from scenechat.language.understanding import understand
 
 EXAMPLES: list[tuple[str, Intent]] = [
     ("call this the reading desk", "teach"),
@@ -148,51 +149,82 @@ def test_an_unwritable_cache_is_no_error(tmp_path: Path, monkeypatch: pytest.Mon
     assert weights_cache.load("k") is None
 
 
+SMALL_LANGUAGE = """
+[[form]]
+id = "forget"
+intent = "forget"
+examples = \"\"\"
+forget the [reading desk](name)
+please forget [cafe](name)
+delete the [library](name)
+\"\"\"
+
+[[form]]
+id = "quit"
+intent = "quit"
+examples = \"\"\"
+bye
+quit now
+goodbye robot
+\"\"\"
+"""
+"""A language small enough to build in milliseconds, and none the package ships files for."""
+
+
 def test_a_second_start_loads_the_weights_and_a_damaged_file_is_trained_again(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path))
-    reading_model._trained_linear.cache_clear()
-    first = reading_model.linear()
+    first = LanguageModel(Description.parse(SMALL_LANGUAGE)).linear
     (saved,) = tmp_path.glob("intent-weights-*.npz")
-    reading_model._trained_linear.cache_clear()
 
     def no_training(*_: object, **__: object) -> None:
         raise AssertionError("trained again although the weights were saved")
 
     with monkeypatch.context() as patch:
         patch.setattr(linear_model, "trained", no_training)
-        again = reading_model.linear()
+        again = LanguageModel(Description.parse(SMALL_LANGUAGE)).linear
     assert np.array_equal(again.weights, first.weights)
     saved.write_bytes(b"damaged")
-    reading_model._trained_linear.cache_clear()
-    mended = reading_model.linear()
+    mended = LanguageModel(Description.parse(SMALL_LANGUAGE)).linear
     assert np.allclose(mended.weights, first.weights)
     assert understand("forget the reading desk", names=["reading desk"]).intent == "forget"
-    reading_model._trained_linear.cache_clear()
 
 
 def test_a_second_start_loads_the_neighbours_and_a_damaged_file_is_built_again(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path))
-    reading_model._built_model.cache_clear()
-    first = reading_model._built_model()
+    first = LanguageModel(Description.parse(SMALL_LANGUAGE)).neighbours
     (saved,) = tmp_path.glob("intent-neighbours-*.npz")
-    reading_model._built_model.cache_clear()
 
     def no_building(*_: object, **__: object) -> None:
         raise AssertionError("built again although the vectors were saved")
 
     with monkeypatch.context() as patch:
         patch.setattr(IntentModel, "__init__", no_building)
-        again = reading_model._built_model()
+        again = LanguageModel(Description.parse(SMALL_LANGUAGE)).neighbours
     assert again.read("forget the cafe")[0] == first.read("forget the cafe")[0]
     saved.write_bytes(b"damaged")
-    reading_model._built_model.cache_clear()
-    mended = reading_model._built_model()
+    mended = LanguageModel(Description.parse(SMALL_LANGUAGE)).neighbours
     assert mended.read("forget the cafe")[0] == first.read("forget the cafe")[0]
-    reading_model._built_model.cache_clear()
+
+
+def test_the_shipped_files_are_found_before_the_users_cache(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The package's own language never trains on a user's machine: its files ship."""
+    monkeypatch.setenv("SCENECHAT_CACHE_DIR", str(tmp_path))
+
+    def no_training(*_: object, **__: object) -> None:
+        raise AssertionError("trained although the package ships the weights")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(linear_model, "trained", no_training)
+        patch.setattr(IntentModel, "__init__", no_training)
+        model = LanguageModel.shipped()
+        assert model.linear.weights.shape[0] == len(model.neighbours.columns)
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_the_neighbours_model_read_back_from_its_arrays_scores_exactly_as_built(

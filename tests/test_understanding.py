@@ -23,10 +23,10 @@ from scenechat.language.reader import read
 from scenechat.language.request import INTENTS, Request
 from scenechat.language.slot_grounding import _cut_to_things, names_a_thing
 from scenechat.language.understanding import refused
+from scenechat.memory import IN_MEMORY, SceneMemory
 
 DESCRIPTION = default_reader().model.description
 CONFIRM_BELOW = default_reader().settings.confirm_below
-from scenechat.memory import IN_MEMORY, SceneMemory
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 SCENES = ["reading desk", "breakfast table", "tea corner", "library", "study corner"]
