@@ -192,14 +192,18 @@ class DevSet:
 
 
 def dev2_names() -> tuple[str, ...]:
-    """`DEV2_SCENES` from bench/understanding.py, read without importing it."""
+    """dev2's learned names: `known_scenes_dev2.json` where the corpus has it, or the
+    `DEV2_SCENES` list written out in bench/understanding.py (read without importing it)."""
+    pool = CORPUS / "known_scenes_dev2.json"
+    if pool.exists():
+        return tuple(str(n) for n in json.loads(pool.read_text(encoding="utf-8")))
     tree = ast.parse((ROOT / "bench" / "understanding.py").read_text(encoding="utf-8"))
     for node in ast.walk(tree):
         if isinstance(node, ast.Assign) and any(
             isinstance(t, ast.Name) and t.id == "DEV2_SCENES" for t in node.targets
         ):
             return tuple(ast.literal_eval(node.value))
-    raise RuntimeError("bench/understanding.py has no DEV2_SCENES")
+    raise RuntimeError("no learned names for dev2 (known_scenes_dev2.json, DEV2_SCENES)")
 
 
 def table_ids() -> tuple[str, ...]:
@@ -951,51 +955,57 @@ def time_slots(reader: SlotReader, sets: Sequence[DevSet], language: Language) -
 # --------------------------------------------------------------------------- the current reader
 
 
-def reader_helper() -> None:
-    """Run in the project's environment: the reader's readings of the dev sets, as JSON."""
+def first_module(*names: str) -> Any:
     import importlib  # noqa: PLC0415
 
-    understanding: Any = None
-    for module in ("scenechat.language.understanding", "scenechat.dialogue.understanding"):
+    for name in names:
         try:
-            understanding = importlib.import_module(module)
-            break
+            return importlib.import_module(name)
         except ImportError:
             continue
+    return None
+
+
+def reader_helper() -> None:
+    """Run in the project's environment: the reader's readings of the dev sets, as JSON.
+    Follows the reader's layout as it moved (`scenechat.language`, `scenechat.dialogue`)."""
+    package = first_module("scenechat.language")
+    understanding = first_module(
+        "scenechat.language.understanding", "scenechat.dialogue.understanding"
+    )
     if understanding is None:
         raise SystemExit("the reader (scenechat.*.understanding) cannot be imported")
-    relations = importlib.import_module("scenechat.grounding.referring").RELATION_PHRASES
-    values: Any = None
-    for module in ("scenechat.language.slot_values", "scenechat.dialogue.slot_values"):
-        try:
-            values = importlib.import_module(module)
-            break
-        except ImportError:
-            continue
-    bench_understanding: Any = importlib.import_module("bench.understanding")
-    table = tuple(bench_understanding.TABLE_THINGS)
+    reader = package.default_reader() if hasattr(package, "default_reader") else None
+    read = reader.read if reader is not None else understanding.read
+    refused = reader.refused if reader is not None else understanding.refused
+    ask_below = reader.settings.ask_below if reader is not None else float(understanding.ASK_BELOW)
+    relations = first_module("scenechat.grounding.referring").RELATION_PHRASES
+    values = first_module("scenechat.language.slot_values", "scenechat.dialogue.slot_values")
+    evaluation = first_module("scenechat.language.evaluation", "bench.understanding")
+    table = tuple(evaluation.TABLE_THINGS)
     out: dict[str, Any] = {
         "module": understanding.__name__,
         "relations": dict(relations),
         "directions": dict(values.DIRECTIONS) if values else {},
         "numbers": dict(values.NUMBERS) if values else {},
+        "table_things": list(table),
         "sets": {},
     }
-    understanding.read("where is the cup", names=["tea corner"], things=table)  # built
+    read("where is the cup", names=["tea corner"], things=table)  # built
     for s in dev_sets():
         names = list(s.names)
-        understanding.read("where is the cup", names=names, things=table)  # names indexed
+        read("where is the cup", names=names, things=table)  # names indexed
         rows = []
         for line in s.lines:
             started = time.perf_counter()
-            reading = understanding.read(line["text"], names=names, things=table)
+            reading = read(line["text"], names=names, things=table)
             ms = (time.perf_counter() - started) * 1000.0
             request = reading.request
             rows.append(
                 {
                     "intent": request.intent,
-                    "refused": bool(understanding.refused(reading)),
-                    "confident": request.confidence >= understanding.ASK_BELOW,
+                    "refused": bool(refused(reading)),
+                    "confident": request.confidence >= ask_below,
                     "slots": request.slots(),
                     "ms": ms,
                 }

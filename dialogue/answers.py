@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from scenechat.dialogue import replies
+from scenechat.dialogue.caution import plausible_name
 from scenechat.dialogue.choice import Choice
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.questions import (
@@ -35,19 +36,36 @@ def answer_question(
         return _chose(ctx, utterance, request, question)
     if isinstance(question, ChooseReading):
         return _chose_reading(ctx, utterance, request, question)
-    if isinstance(question, AskName) and _bare_answer(ctx, request):
+    if isinstance(question, AskName) and _bare_answer(ctx, utterance, request):
         return teach_as(ctx, utterance, bare_name(utterance))
     if request.intent not in ("yes", "no"):
         return None
     return _confirmed(ctx, utterance, question, accept=request.intent == "yes")
 
 
-def _bare_answer(ctx: Context, request: Request) -> bool:
-    """An answer to "what is it?" that is only a name ("a kitchen"), not a new request."""
+def _bare_answer(ctx: Context, utterance: str, request: Request) -> bool:
+    """An answer to "what is it?" that is only a name ("a kitchen", "a reading desk"), not a
+    new request: read alone it may resemble one ("a reading desk" is like "is this a reading
+    desk?"), but as an answer it is a name when it reads as one and asks nothing."""
     if request.intent in ("unknown", "out_of_domain"):
+        return True
+    words = utterance.casefold().split()
+    only_a_name = (
+        "?" not in utterance
+        and not set(words) & _REQUEST_WORDS
+        and plausible_name(bare_name(utterance), things=ctx.reader.model.things)
+    )
+    if only_a_name:
         return True
     unsure = request.confidence < ctx.reader.settings.ask_below
     return (request.intent == "teach" and request.name is None) or unsure
+
+
+_REQUEST_WORDS = frozenset(
+    {"forget", "rename", "undo", "what", "how", "where", "why", "which", "show", "move", "put",
+     "remove", "delete", "help", "quit", "list", "describe", "compare", "similar", "like"}
+)  # fmt: skip
+"""Words that make an answer a new request rather than a name."""
 
 
 def _confirmed(ctx: Context, utterance: str, question: Question, *, accept: bool) -> Turn:

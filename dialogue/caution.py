@@ -69,20 +69,19 @@ _NO_SCENE = frozenset(
 
 
 def should_ask(
-    utterance: str, request: Request, *, things: frozenset[str], clause: str | None = None
+    utterance: str, request: Request, *, things: frozenset[str], from_clause: bool = False
 ) -> bool:
-    """Whether a change read from `utterance` (from one `clause` of it, when the reader found
-    the request there) must be confirmed before it is carried out. A change read from one
-    clause of a longer message is always confirmed: the rest may take it back ("forget the tea
-    corner? no way, I love it")."""
+    """Whether a change read from `utterance` must be confirmed before it is carried out. A
+    change read from one clause of a longer message (`from_clause`) is always confirmed: the
+    rest may take it back ("forget the tea corner? no way, I love it")."""
     if request.intent not in CHANGES:
         return False
     if request.intent == "edit" and request.action == "show":
-        return _SHOWN.search(clause or utterance) is None  # "move the other one" shows nothing
-    if (clause and clause.strip() != utterance.strip()) or _said_about(utterance):
+        return _SHOWN.search(utterance) is None  # "move the other one" shows nothing
+    if from_clause or _said_about(utterance):
         return True
     unlike = _UNLIKE.get((request.intent, request.action))
-    return unlike is not None and unlike(clause or utterance, request, things)
+    return unlike is not None and unlike(utterance, request, things)
 
 
 _PUTTING = re.compile(
@@ -136,10 +135,27 @@ def _unlike_a_put(said: str, request: Request, things: frozenset[str]) -> bool:
     return not _puts_a_thing(said, request, things=things)
 
 
+def _unlike_an_object(_: str, request: Request, __: frozenset[str]) -> bool:
+    """An object phrase that is only a side or a direction ("left"): a reading that cut the
+    phrase short, not an object anyone names that way."""
+    return any(
+        (phrase or "").casefold().strip() in _NOT_AN_OBJECT
+        for phrase in (request.object, request.landmark)
+    )
+
+
+_NOT_AN_OBJECT = frozenset(
+    {"left", "right", "front", "back", "middle", "up", "down", "forward", "side", "end", "top"}
+)
+
+
 _UNLIKE: dict[tuple[str, str | None], Callable[[str, Request, frozenset[str]], bool]] = {
     ("teach", None): _unlike_a_name,
     ("rename", None): _unlike_a_rename,
     ("edit", "put"): _unlike_a_put,
+    ("edit", "move"): _unlike_an_object,
+    ("edit", "remove"): _unlike_an_object,
+    ("edit", "swap"): _unlike_an_object,
 }
 """For each change, whether what it names does not read as what it should be."""
 

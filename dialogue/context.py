@@ -14,8 +14,7 @@ import numpy.typing as npt
 
 from scenechat.dialogue.questions import Question
 from scenechat.dialogue.turn import Match, Subsumption, Turn
-from scenechat.grounding import Frame, GroundedScene, ground
-from scenechat.grounding.referring import Mention
+from scenechat.grounding import Frame, GroundedScene, Mention, ground
 from scenechat.language import Reader, Request
 from scenechat.memory import SceneMemory
 from scenechat.reasoner import ClassTable, SceneIndividual, ranked, recognition_degrees
@@ -57,6 +56,8 @@ class Context:
         self.mentioned: list[Mention] = []
         """Object ids the conversation named, most recent first: what "it", "that one" and
         "the other book" point back at."""
+        self.last_question: Request | None = None
+        """The last question about objects answered: what "and the other one?" asks again."""
         self.just_taught: str | None = None
         """The name the previous turn taught, while "no, call it X" can still correct it."""
         self.chosen: tuple[str, str] | None = None

@@ -14,17 +14,14 @@ from scenechat.dialogue.context import Context
 from scenechat.dialogue.reference import referred_object, referred_objects
 from scenechat.dialogue.turn import Turn
 from scenechat.grounding import Frame, demo_frame
-from scenechat.grounding.editing import (
-    STEP_M,
+from scenechat.grounding.composed_places import (
     added,
-    moved,
     moved_away_from,
     moved_closer_to,
     placed,
     swapped,
-    with_object,
-    without,
 )
+from scenechat.grounding.editing import STEP_M, moved, with_object, without
 from scenechat.grounding.errors import EditRefusedError
 from scenechat.language.request import EditAction, Request
 
@@ -116,30 +113,34 @@ def _move(ctx: Context, utterance: str, request: Request) -> Turn:
 
 
 def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
-    referred = referred_object(ctx, utterance, "edit", request.object or "")
-    if isinstance(referred, Turn):
-        return referred
-    object_id, relation = referred[0], request.relation or "near"
+    """ "move the cup next to D", "move them behind the laptop" (each of them, in turn)."""
+    targets = _targets(ctx, utterance, request.object or "")
+    if isinstance(targets, Turn):
+        return targets
+    relation = request.relation or "near"
     landmarks = _landmarks(ctx, utterance, relation, request.landmark or "")
     if isinstance(landmarks, Turn):
         return landmarks
-    if object_id in landmarks:
+    if set(targets) & set(landmarks):
         onto = {"above": "onto", "below": "under"}.get(relation, _place_words(relation))
-        return ctx.turn(utterance, "edit", f"I cannot put {object_id} {onto} itself.")
+        itself = next(i for i in targets if i in landmarks)
+        return ctx.turn(utterance, "edit", f"I cannot put {itself} {onto} itself.")
+    frame = ctx.world.frame
     try:
-        frame = _placed(ctx, object_id, relation=relation, landmark_ids=landmarks)
+        for object_id in targets:
+            frame = _placed(frame, object_id, relation=relation, landmark_ids=landmarks)
     except EditRefusedError as refused:
         return ctx.turn(utterance, "edit", f"I cannot move {object_id}: {refused}.")
     ctx.edit_frame(frame)
-    ctx.mention(object_id)
+    ctx.mention(*targets)
     where = f"{_place_words(relation)} {replies.joined(list(landmarks))}"
-    return _edited(ctx, utterance, f"I moved {object_id} {where}.", objects=(object_id,))
+    moved_ids = replies.joined(list(targets))
+    return _edited(ctx, utterance, f"I moved {moved_ids} {where}.", objects=targets)
 
 
-def _placed(ctx: Context, object_id: str, *, relation: str, landmark_ids: tuple[str, ...]) -> Frame:
+def _placed(frame: Frame, object_id: str, *, relation: str, landmark_ids: tuple[str, ...]) -> Frame:
     """The table with the object at the place: the composed places move it by a step or to
     touching; a relation or "between" places it there."""
-    frame = ctx.world.frame
     if relation == "closer_to":
         return moved_closer_to(frame, object_id, landmark_id=landmark_ids[0]).frame
     if relation == "away_from":

@@ -31,6 +31,7 @@ from scenechat.dialogue.answers import answer_question
 from scenechat.dialogue.caution import should_ask
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.correction_intents import as_correction
+from scenechat.dialogue.ellipsis import CARRIED, elided
 from scenechat.dialogue.questions import ChooseReading, ConfirmReading, ConfirmRequest
 from scenechat.dialogue.readings import what_it_would_do
 from scenechat.dialogue.turn import Turn, TurnEvent
@@ -128,7 +129,7 @@ def _unclear(ctx: Context, utterance: str, reading: Reading) -> Turn | None:
         )
     things = ctx.reader.model.things | {t.casefold() for t in _things(ctx.world, ctx.synonyms)}
     if (
-        should_ask(utterance, request, things=things, clause=reading.said or None)
+        should_ask(utterance, request, things=things, from_clause=reading.from_clause)
         or (request.intent == "undo" and not ctx.changed_here())
         or (
             request.intent in MEMORY_CHANGING
@@ -274,8 +275,19 @@ class DialogueManager:
         self.context.just_taught = taught
         return turn
 
+    def _remember_question(self, request: Request, turn: Turn) -> None:
+        """A question about objects that was answered: what "and the other one?" repeats."""
+        if request.intent in CARRIED and turn.intent == request.intent:
+            self.context.last_question = request
+
     def _answered_now(self, utterance: str, reading: Reading) -> Turn:
         ctx = self.context
+        request = reading.request
+        unsure = request.confidence < ctx.reader.settings.confirm_below or not complete(request)
+        if ctx.reader.refused(reading) or unsure or request.intent in CARRIED:
+            again = elided(utterance, ctx.last_question)
+            if again is not None and ctx.question is None:  # "and the other one?"
+                reading = Reading(again, said=utterance)
         request = as_correction(ctx, utterance, reading.request)
         if request is not reading.request:  # said as a correction: no other reading to offer
             reading = Reading(request)
@@ -288,6 +300,7 @@ class DialogueManager:
             return asked
         self._wait_for_percepts(request)
         turn = HANDLERS[request.intent](ctx, utterance, request)
+        self._remember_question(request, turn)
         if request.corrected is not None and turn.intent != "unknown":  # not for a refusal
             reply = f"(I took that as \u201c{request.corrected}\u201d.) {turn.reply}"
             turn = replace(turn, reply=reply)

@@ -12,16 +12,16 @@ difference in their type degrees (a book seen less clearly is no less a book tha
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 from scenechat.dialogue import replies
 from scenechat.dialogue.choice import Choice
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.questions import ConfirmReading
 from scenechat.dialogue.turn import Turn
-from scenechat.grounding import Resolution
-from scenechat.grounding.object_phrase import ObjectPhrase, parse_object_phrase
-from scenechat.grounding.referring import resolve_phrase
+from scenechat.grounding import ObjectPhrase, Resolution, parse_object_phrase, resolve_phrase
 
+_AND = re.compile(r"\s+(?:and|&)\s+|\s*,\s*", re.IGNORECASE)
 _ONE_OF = re.compile(r"\s*(?:just |only )?(?:one|any|either) (?:of )?(?:the|them|those)\b", re.I)
 KIND_SURE = 0.5
 """Objects of a kind to at least this are each "the book" a bare kind may mean."""
@@ -30,9 +30,31 @@ OFFERED = 3
 
 
 def resolution(ctx: Context, phrase: str) -> Resolution:
-    """The objects `phrase` may mean, with degrees, given what was mentioned before."""
+    """The objects `phrase` may mean, with degrees, given what was mentioned before. A bare
+    id is that object even when it is spelt like an article ("plate A", "between A and C");
+    "the other book" as a landmark with nothing mentioned is any other book ("the glass
+    behind the other glass")."""
+    bare = phrase.strip().casefold().removeprefix("the ").strip(" ?.!")
+    ids = {o.id.casefold(): o.id for o in ctx.world.frame.objects}
+    if bare in ids:
+        return Resolution(((ids[bare], 1.0),))
     parsed = parse_object_phrase(phrase)
+    if not ctx.mentioned:
+        parsed = _without_other(parsed)
     return resolve_phrase(ctx.world, parsed, synonyms=ctx.synonyms, mentioned=tuple(ctx.mentioned))
+
+
+def _without_other(phrase: ObjectPhrase) -> ObjectPhrase:
+    """Landmarks said as "the other X" read as any X: nothing was mentioned for "other" to
+    set apart, and the object itself is never its own landmark."""
+    landmark = phrase.landmark
+    if landmark is not None and landmark.pronoun == "other":
+        landmark = replace(landmark, pronoun=None)
+    landmarks = tuple(
+        replace(mark, pronoun=None) if mark.pronoun == "other" else mark
+        for mark in phrase.landmarks
+    )
+    return replace(phrase, landmark=landmark, landmarks=landmarks)
 
 
 def _kind_unclear(phrase: str, found: Resolution) -> bool:
@@ -82,6 +104,9 @@ def referred_objects(
 ) -> tuple[tuple[str, float], ...] | Turn:
     """All the objects a phrase means ("both books", "them", "B and D"): one or more, or the
     turn that asks; `count` objects exactly when a caller needs that many."""
+    parts = [p for p in _AND.split(phrase) if p.strip()]
+    if len(parts) > 1:  # "B and D", "the cup and the left book": each one of its own
+        return _each_of(ctx, utterance, intent, parts)
     found = resolution(ctx, phrase)
     if not found.candidates:
         return not_found(ctx, utterance, intent, phrase, found)
@@ -103,9 +128,31 @@ def referred_objects(
     return meant
 
 
+def _each_of(
+    ctx: Context, utterance: str, intent: str, parts: list[str]
+) -> tuple[tuple[str, float], ...] | Turn:
+    each: list[tuple[str, float]] = []
+    for part in parts:
+        one = referred_object(ctx, utterance, intent, part)
+        if isinstance(one, Turn):
+            return one
+        each.append(one)
+    ctx.mention(*(i for i, _ in each))
+    return tuple(each)
+
+
 def not_found(ctx: Context, utterance: str, intent: str, phrase: str, found: Resolution) -> Turn:
-    """Why nothing fits: nothing of that kind here, a pronoun with nothing before it, or a
-    word that is no known kind (with a "did you mean" when one is spelt close)."""
+    """Why nothing fits: nothing of that kind here, a pronoun with nothing before it (then
+    which of the objects is asked), or a word that is no known kind (with a "did you mean"
+    when one is spelt close)."""
+    if found.pronoun is not None:
+        everything = tuple((o.id, 1.0) for o in ctx.world.frame.objects)
+        if len(everything) == 1:
+            reply = f"Do you mean {everything[0][0]}? Name it, as in 'move {everything[0][0]}'."
+            return ctx.turn(utterance, "clarify", reply)
+        if everything:
+            return which(ctx, utterance, phrase, Resolution(everything))
+        return ctx.turn(utterance, intent, "There is nothing on the table.")
     if found.unknown_word is None:
         return ctx.turn(utterance, intent, f"I see no {phrase} here.")
     if not found.unknown_word:

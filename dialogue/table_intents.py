@@ -8,11 +8,13 @@ found in reference.py, which asks when the phrase does not pick them out.
 
 from __future__ import annotations
 
+import re
+
 from scenechat.dialogue import replies, table_talk
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.reference import referred_object, referred_objects, resolution
 from scenechat.dialogue.turn import Turn
-from scenechat.grounding.referring import relation_holds, resolve_region
+from scenechat.grounding import relation_holds, resolve_region
 from scenechat.language.request import Request
 
 
@@ -80,28 +82,57 @@ REGION_SURE = 0.5
 
 
 def check(ctx: Context, utterance: str, request: Request) -> Turn:
-    """ "is the cup between the two books?": how far the relation holds, as yes or no."""
+    """ "is the cup between the two books?": how far the relation holds, as yes or no; "is
+    there a book left of the cup?": whether any book does, and which one does most."""
+    landmarks = referred_objects(ctx, utterance, "check", request.landmark or "")
+    if isinstance(landmarks, Turn):
+        return landmarks
+    relation = request.relation or "near"
+    if _EXISTS.match(utterance):
+        return _any_such(ctx, utterance, request, relation, [i for i, _ in landmarks])
     referred = referred_object(ctx, utterance, "check", request.object or "")
     if isinstance(referred, Turn):
         return referred
     object_id = referred[0]
-    relation = request.relation or "near"
-    landmarks = referred_objects(ctx, utterance, "check", request.landmark or "")
-    if isinstance(landmarks, Turn):
-        return landmarks
     landmark_ids = [i for i, _ in landmarks if i != object_id]
     degree = relation_holds(ctx.world, object_id, relation, landmark_ids)
     ctx.mention(object_id)
+    reply = _answered(_fact(object_id, relation, landmark_ids), degree)
+    return ctx.turn(utterance, "check", reply, objects=[object_id, *landmark_ids])
+
+
+_EXISTS = re.compile(r"^\W*(?:(?:so|and|ok|um)\W+)*(?:is|are) there\b", re.IGNORECASE)
+
+
+def _any_such(
+    ctx: Context, utterance: str, request: Request, relation: str, landmark_ids: list[str]
+) -> Turn:
+    found = resolution(ctx, request.object or "")
+    held = [
+        (i, relation_holds(ctx.world, i, relation, [m for m in landmark_ids if m != i]))
+        for i, _ in found.candidates
+    ]
+    best = max(held, key=lambda item: item[1], default=None)
+    if best is None:
+        return ctx.turn(utterance, "check", f"No: I see no {request.object} here.", objects=[])
+    object_id, degree = best
+    ctx.mention(object_id)
+    fact = _fact(object_id, relation, [m for m in landmark_ids if m != object_id])
+    return ctx.turn(utterance, "check", _answered(fact, degree), objects=[object_id, *landmark_ids])
+
+
+def _fact(object_id: str, relation: str, landmark_ids: list[str]) -> str:
     place = "between" if relation == "between" else relation.replace("_", " ")
     others = replies.joined(landmark_ids) if landmark_ids else "itself"
-    fact = f"{object_id} is {place} {others}"
+    return f"{object_id} is {place} {others}"
+
+
+def _answered(fact: str, degree: float) -> str:
     if degree >= CHECK_YES:
-        reply = f"Yes: {fact} ({replies.degree_word(degree)}, {replies.degree_text(degree)})."
-    elif degree > 0.0:
-        reply = f"Only partly: {fact} to {replies.degree_text(degree)}."
-    else:
-        reply = f"No: {fact.replace(' is ', ' is not ', 1)} (0.00)."
-    return ctx.turn(utterance, "check", reply, objects=[object_id, *landmark_ids])
+        return f"Yes: {fact} ({replies.degree_word(degree)}, {replies.degree_text(degree)})."
+    if degree > 0.0:
+        return f"Only partly: {fact} to {replies.degree_text(degree)}."
+    return f"No: {fact.replace(' is ', ' is not ', 1)} (0.00)."
 
 
 CHECK_YES = 0.5

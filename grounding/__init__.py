@@ -21,14 +21,19 @@ from scenechat.grounding.frame import (
     parse_frame,
     parse_frame_text,
 )
+from scenechat.grounding.object_phrase import ObjectPhrase, parse_object_phrase
 from scenechat.grounding.referring import (
     DEFAULT_SYNONYMS,
+    Mention,
     Related,
     Resolution,
     placement,
     related_to,
     relation_degrees,
+    relation_holds,
     resolve,
+    resolve_phrase,
+    resolve_region,
 )
 from scenechat.grounding.scene import GroundedScene, RelationDegree, ground
 from scenechat.grounding.spatial import directional_degrees
@@ -49,8 +54,10 @@ __all__ = [
     "GivenRelation",
     "GroundedScene",
     "GroundingError",
+    "Mention",
     "MiddlewareError",
     "NoPerceptsYetError",
+    "ObjectPhrase",
     "PerceivedObject",
     "Related",
     "RelationDegree",
@@ -62,8 +69,12 @@ __all__ = [
     "load_frame",
     "parse_frame",
     "parse_frame_text",
+    "parse_object_phrase",
     "placement",
     "related_to",
     "relation_degrees",
+    "relation_holds",
     "resolve",
+    "resolve_phrase",
+    "resolve_region",
 ]

@@ -5,7 +5,9 @@
 table, no types and no ids, so it never decides what a word means in a scene. A short token that
 is no word of its own vocabulary ("b", "C2", "D") becomes a *candidate* id; whether an object has
 that id, and which type "mug" is, is for resolution (`grounding/referring.py`) to decide, with
-degrees. Typos are kept as said, so resolution can suggest the word that was meant.
+degrees. Typos are kept as said, so resolution can suggest the word that was meant. The words
+themselves, and what each says on its own, are the vocabulary's (`grounding/phrase_words.py`);
+this module reads how they combine.
 
 Reading conventions (each a choice; docs/semantics.md, "Object phrases"):
 
@@ -25,45 +27,32 @@ Reading conventions (each a choice; docs/semantics.md, "Object phrases"):
 
 from __future__ import annotations
 
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Literal
 
-RELATION_PHRASES: tuple[tuple[str, str], ...] = (
-    ("in front of", "in_front_of"),
-    ("left of", "left_of"),
-    ("right of", "right_of"),
-    ("to the left of", "left_of"),
-    ("to the right of", "right_of"),
-    ("on the left of", "left_of"),
-    ("on the right of", "right_of"),
-    ("behind", "behind"),
-    ("in back of", "behind"),
-    ("at the back of", "behind"),
-    ("above", "above"),
-    ("over", "above"),
-    ("on", "above"),
-    ("on top of", "above"),
-    ("onto", "above"),
-    ("atop", "above"),
-    ("below", "below"),
-    ("under", "below"),
-    ("underneath", "below"),
-    ("beneath", "below"),
-    ("near", "near"),
-    ("next to", "near"),
-    ("beside", "near"),
-    ("besides", "near"),
-    ("by", "near"),
-    ("close to", "near"),
+from scenechat.grounding.phrase_words import (
+    ADJECTIVE_SIDES,
+    ARTICLES,
+    COUNT_WORDS,
+    DEMONSTRATIVES,
+    EMPTY_HEADS,
+    EVERY,
+    EXTREME_MODIFIERS,
+    OPPOSITE_SIDES,
+    PLACE_STARTS,
+    RELATION_PHRASES,
+    SIDE_PREPOSITIONS,
+    SIDE_SUFFIXES,
+    SIDE_WORDS,
+    SUPERLATIVE_RELATIONS,
+    SUPERLATIVES,
+    Pronoun,
+    Side,
+    is_plural_word,
+    looks_like_id,
+    ordinal_of,
+    tokens,
 )
-"""Spoken places -> relation words: one vocabulary for referring ("the book left of the cup")
-and for what people ask and tell ("what is under the plate?", "put a cup on the book").
-Defined here, with the other words of object phrases; `grounding.referring` exports it too."""
-
-Side = Literal["left", "right", "front", "back", "middle"]
-Pronoun = Literal["it", "them", "other"]
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -101,195 +90,7 @@ class ObjectPhrase:
 
 def parse_object_phrase(text: str) -> ObjectPhrase:
     """The structure of `text` (pure: no table, no I/O)."""
-    return _phrase(_tokens(text), said=text.strip())
-
-
-# -- the words -----------------------------------------------------------------------------
-_ARTICLES = frozenset({"the", "a", "an"})
-_DEMONSTRATIVES = {"this": "it", "that": "it", "these": "them", "those": "them"}
-_FILLERS = frozenset({"um", "umm", "uh", "uhh", "er", "erm", "hmm", "like", "please", "just"})
-_FILLER_RUNS: tuple[tuple[str, ...], ...] = (
-    ("i", "mean"),
-    ("you", "know"),
-    ("kind", "of"),
-    ("sort", "of"),
-    ("over", "there"),
-    ("over", "here"),
-    ("there",),
-    ("here",),
-)
-_RELATIVE_RUNS: tuple[tuple[str, ...], ...] = (
-    ("that", "is"),
-    ("that", "are"),
-    ("which", "is"),
-    ("which", "are"),
-    ("who", "is"),
-    ("that's",),
-    ("which's",),
-    ("sitting",),
-    ("standing",),
-    ("lying",),
-)
-"""A relative clause's opening, dropped after the first word: "the book that is on the left"."""
-_SIDE_WORDS: dict[str, Side] = {
-    "left": "left",
-    "right": "right",
-    "front": "front",
-    "back": "back",
-    "rear": "back",
-    "middle": "middle",
-    "centre": "middle",
-    "center": "middle",
-    "central": "middle",
-}
-_ADJECTIVE_SIDES: dict[str, Side] = {
-    "near": "front",
-    "nearer": "front",
-    "closer": "front",
-    "far": "back",
-    "farther": "back",
-    "further": "back",
-}
-_SUPERLATIVES: dict[str, Side] = {
-    "leftmost": "left",
-    "rightmost": "right",
-    "frontmost": "front",
-    "foremost": "front",
-    "nearest": "front",
-    "closest": "front",
-    "backmost": "back",
-    "rearmost": "back",
-    "hindmost": "back",
-    "furthest": "back",
-    "farthest": "back",
-    "middlemost": "middle",
-    "centremost": "middle",
-    "centermost": "middle",
-}
-_EXTREME_MODIFIERS = frozenset({"far", "very", "extreme", "furthest", "farthest", "most"})
-_SIDE_PREPOSITIONS = frozenset({"on", "at", "to", "in", "towards", "toward", "over", "by"})
-_SIDE_SUFFIXES = frozenset({"side", "hand", "end", "edge"})
-_OPPOSITE: dict[Side, Side] = {
-    "left": "right",
-    "right": "left",
-    "front": "back",
-    "back": "front",
-    "middle": "middle",
-}
-_ORDINAL_WORDS = {
-    "first": 1,
-    "second": 2,
-    "third": 3,
-    "fourth": 4,
-    "fifth": 5,
-    "sixth": 6,
-    "seventh": 7,
-    "eighth": 8,
-    "ninth": 9,
-    "tenth": 10,
-    "last": -1,
-    "penultimate": -2,
-    "second-to-last": -2,
-}
-_ORDINAL_DIGITS = re.compile(r"(\d+)(?:st|nd|rd|th)")
-_COUNT_WORDS = {
-    "two": 2,
-    "three": 3,
-    "four": 4,
-    "five": 5,
-    "six": 6,
-    "seven": 7,
-    "eight": 8,
-    "nine": 9,
-    "ten": 10,
-}
-_EVERY = frozenset({"all", "every", "each"})
-_EMPTY_HEADS = {
-    "one": False,
-    "ones": True,
-    "thing": False,
-    "things": True,
-    "object": False,
-    "objects": True,
-    "item": False,
-    "items": True,
-}
-"""Words that name no type ("the left one"), with whether they are plural."""
-_SUPERLATIVE_RELATIONS: tuple[tuple[str, str], ...] = (
-    ("nearest to", "near"),
-    ("closest to", "near"),
-    ("nearest", "near"),
-    ("closest", "near"),
-)
-"""The cup nearest the book: near, and `extreme`; only after a head ("the nearest cup" is a
-side)."""
-_SHORT_WORDS = frozenset(
-    {
-        "i", "am", "as", "be", "do", "go", "he", "if", "is", "it", "me", "my", "no", "of", "oh",
-        "ok", "or", "so", "up", "us", "we", "at", "by", "in", "on", "to", "an", "ah", "eh", "hi",
-    }
-)  # fmt: skip
-"""Two-letter English words that are never read as ids, though ids are often that short."""
-_VOCABULARY = frozenset(
-    {
-        *_ARTICLES, *_DEMONSTRATIVES, *_FILLERS, *_SIDE_WORDS, *_ADJECTIVE_SIDES, *_SUPERLATIVES,
-        *_EXTREME_MODIFIERS, *_SIDE_PREPOSITIONS, *_SIDE_SUFFIXES, *_ORDINAL_WORDS,
-        *_COUNT_WORDS, *_EVERY, *_EMPTY_HEADS, *_SHORT_WORDS,
-        "both", "other", "others", "them", "they", "between", "and", "from", "number",
-    }
-)  # fmt: skip
-_ID_SHAPES = (
-    re.compile(r"[A-Za-z]{1,2}\d*"),  # b, D, C2, bk12
-    re.compile(r"[A-Za-z_-]*\d[\w-]*"),  # cup_3, mug3, o10, 7
-    re.compile(r"\w*_\w*"),  # any token with an underscore
-)
-_PLACE_STARTS = frozenset(
-    {p.split()[0] for p, _ in RELATION_PHRASES} | {"from", "and", "nearest", "closest"}
-)
-"""Words that may follow a side place ("on the left next to the cup"): another place."""
-_PUNCTUATION = re.compile(r"[?!.,;:\"()\[\]]")
-_HYPHENATED = (
-    (re.compile(r"\b(left|right|front|back|rear|middle|center|centre)-most\b", re.I), r"\1most"),
-    (re.compile(r"\b(left|right)-hand(?:ed)?\b", re.I), r"\1 hand"),
-    (re.compile(r"\b(second|next)[ -]to[ -]last\b", re.I), "second-to-last"),
-    (re.compile(r"\bsecond[ -]last\b", re.I), "second-to-last"),
-    (re.compile(r"\b(nearest|closest)(?: to)? (?:me|you|us|the robot)\b", re.I), r"\1"),
-)
-
-
-def _tokens(text: str) -> list[str]:
-    """Words as said, without punctuation, fillers or relative-clause openings."""
-    cleaned = _PUNCTUATION.sub(" ", text.replace("\u2019", "'"))
-    for pattern, replacement in _HYPHENATED:
-        cleaned = pattern.sub(replacement, cleaned)
-    words = cleaned.split()
-    words = _without_runs(words, _FILLER_RUNS, first=0)
-    words = _without_runs(words, _RELATIVE_RUNS, first=1)
-    return [w for w in words if w.casefold() not in _FILLERS]
-
-
-def _without_runs(words: list[str], runs: Sequence[tuple[str, ...]], *, first: int) -> list[str]:
-    """`words` with every occurrence of a run removed, from index `first` on."""
-    kept: list[str] = []
-    i = 0
-    while i < len(words):
-        run = _run_at(words, i, runs) if i >= first else None
-        if run is None:
-            kept.append(words[i])
-            i += 1
-        else:
-            i += len(run)
-    return kept
-
-
-def _run_at(
-    words: Sequence[str], i: int, runs: Sequence[tuple[str, ...]]
-) -> tuple[str, ...] | None:
-    low = [w.casefold() for w in words[i : i + 2]]
-    for run in runs:
-        if tuple(low[: len(run)]) == run:
-            return run
-    return None
+    return _phrase(tokens(text), said=text.strip())
 
 
 def _low(words: Sequence[str]) -> list[str]:
@@ -329,7 +130,7 @@ def _relation_split(words: list[str]) -> tuple[list[str], str, list[str], bool] 
     low = _low(words)
     phrases = sorted(
         [(p, r, False) for p, r in RELATION_PHRASES]
-        + [(p, r, True) for p, r in _SUPERLATIVE_RELATIONS],
+        + [(p, r, True) for p, r in SUPERLATIVE_RELATIONS],
         key=lambda item: -len(item[0].split()),
     )
     for start in range(len(words)):
@@ -350,7 +151,7 @@ def _is_relation(
     if not rest or _side_place(low, start) is not None:
         return False
     if superlative or head:  # "the nearest cup" and "the near cup" are sides
-        return any(w.casefold() not in _ARTICLES for w in head)
+        return any(w.casefold() not in ARTICLES for w in head)
     return True  # "next to the cup": the thing next to it
 
 
@@ -358,19 +159,19 @@ def _side_place(low: Sequence[str], i: int) -> tuple[int, Side, bool] | None:
     """(end, side, extreme) of a side place starting at `i`: "on the far left", "in front",
     "furthest to the left", "at the back" (but not "at the back of ...", a relation)."""
     j, extreme, preposition = i, False, False
-    if j < len(low) and low[j] in _EXTREME_MODIFIERS:
+    if j < len(low) and low[j] in EXTREME_MODIFIERS:
         j, extreme = j + 1, True
-    if j < len(low) and low[j] in _SIDE_PREPOSITIONS:
+    if j < len(low) and low[j] in SIDE_PREPOSITIONS:
         j, preposition = j + 1, True
-    if j < len(low) and low[j] in _ARTICLES:
+    if j < len(low) and low[j] in ARTICLES:
         j += 1
-    if j < len(low) and low[j] in _EXTREME_MODIFIERS:
+    if j < len(low) and low[j] in EXTREME_MODIFIERS:
         j, extreme = j + 1, True
-    if j >= len(low) or low[j] not in _SIDE_WORDS or not (preposition or extreme):
+    if j >= len(low) or low[j] not in SIDE_WORDS or not (preposition or extreme):
         return None
-    side = _SIDE_WORDS[low[j]]
+    side = SIDE_WORDS[low[j]]
     j += 1
-    while j < len(low) and low[j] in _SIDE_SUFFIXES:
+    while j < len(low) and low[j] in SIDE_SUFFIXES:
         j += 1
     if preposition and j < len(low) and not _ends_side_place(low, j):
         return None  # "by the left book" is a landmark; "the far left book" a side
@@ -379,7 +180,7 @@ def _side_place(low: Sequence[str], i: int) -> tuple[int, Side, bool] | None:
 
 def _ends_side_place(low: Sequence[str], j: int) -> bool:
     """Whether the word at `j` may follow a side place: another place, not a noun or "of"."""
-    return low[j] != "of" and (low[j] in _PLACE_STARTS or low[j] in _EMPTY_HEADS)
+    return low[j] != "of" and (low[j] in PLACE_STARTS or low[j] in EMPTY_HEADS)
 
 
 # -- the core: what is left when the relation is taken off ------------------------------------
@@ -448,7 +249,7 @@ def _kept(draft: _Draft, words: list[str], i: int) -> bool:
     `draft` here."""
     word = words[i].casefold()
     last = i == len(words) - 1
-    if word in _ARTICLES and not (word == "a" and last and (i > 0 or words[i] == "A")):
+    if word in ARTICLES and not (word == "a" and last and (i > 0 or words[i] == "A")):
         return False  # "a" said last is an id: "the book a", "A", "between A and C"
     if word.isdigit() and not last:  # "the 2 cups"; a digit said last is an id ("cup 2")
         draft.count = int(word)
@@ -463,29 +264,29 @@ def _read(draft: _Draft, word: str) -> bool:
 
 
 def _read_position(draft: _Draft, word: str) -> bool:
-    if (ordinal := _ordinal(word)) is not None:
+    if (ordinal := ordinal_of(word)) is not None:
         draft.ordinal = ordinal
-    elif word in _SUPERLATIVES:
-        draft.side, draft.extreme = _SUPERLATIVES[word], True
-    elif word in _SIDE_WORDS or word in _ADJECTIVE_SIDES or word == "behind":
-        draft.side = _SIDE_WORDS.get(word) or _ADJECTIVE_SIDES.get(word) or "back"
-    elif word in _EXTREME_MODIFIERS:
+    elif word in SUPERLATIVES:
+        draft.side, draft.extreme = SUPERLATIVES[word], True
+    elif word in SIDE_WORDS or word in ADJECTIVE_SIDES or word == "behind":
+        draft.side = SIDE_WORDS.get(word) or ADJECTIVE_SIDES.get(word) or "back"
+    elif word in EXTREME_MODIFIERS:
         draft.extreme = True
     else:
-        return word in _SIDE_SUFFIXES or word == "number"
+        return word in SIDE_SUFFIXES or word == "number"
     return True
 
 
 def _read_quantity(draft: _Draft, word: str) -> bool:
-    if word == "both" or word in _COUNT_WORDS:
-        draft.count = _COUNT_WORDS.get(word, 2)
-    elif word in _EVERY:
+    if word == "both" or word in COUNT_WORDS:
+        draft.count = COUNT_WORDS.get(word, 2)
+    elif word in EVERY:
         draft.every = True
     elif word == "of":
         draft.partitive = True
-    elif word in _EMPTY_HEADS:
+    elif word in EMPTY_HEADS:
         draft.empty_head = True
-        draft.plural = draft.plural or _EMPTY_HEADS[word]
+        draft.plural = draft.plural or EMPTY_HEADS[word]
     else:
         return False
     return True
@@ -499,33 +300,19 @@ def _read_reference(draft: _Draft, word: str) -> bool:
         draft.pronoun = "them"
     elif word == "it":
         draft.pronoun = "it"
-    elif word in _DEMONSTRATIVES:
+    elif word in DEMONSTRATIVES:
         draft.demonstrative = word
     else:
         return False
     return True
 
 
-def _ordinal(word: str) -> int | None:
-    if word in _ORDINAL_WORDS:
-        return _ORDINAL_WORDS[word]
-    digits = _ORDINAL_DIGITS.fullmatch(word)
-    return int(digits[1]) if digits and int(digits[1]) > 0 else None
-
-
 def _split_id(words: list[str]) -> tuple[list[str], str | None]:
     """The words without the last one shaped like an id, and that candidate id."""
     for i in range(len(words) - 1, -1, -1):
-        if _looks_like_id(words[i]):
+        if looks_like_id(words[i]):
             return words[:i] + words[i + 1 :], words[i]
     return words, None
-
-
-def _looks_like_id(word: str) -> bool:
-    folded = word.casefold()
-    if folded in _VOCABULARY and folded != "a":  # an "a" still here was said last: an id
-        return False
-    return any(shape.fullmatch(word) for shape in _ID_SHAPES)
 
 
 def _settle(draft: _Draft, *, head: str | None, object_id: str | None, qualified: bool) -> None:
@@ -534,7 +321,7 @@ def _settle(draft: _Draft, *, head: str | None, object_id: str | None, qualified
     bare = head is None and object_id is None and draft.pronoun is None
     bare = bare and not qualified and draft.side is None and draft.ordinal is None
     if bare and draft.demonstrative is not None:
-        draft.pronoun = "it" if _DEMONSTRATIVES[draft.demonstrative] == "it" else "them"
+        draft.pronoun = "it" if DEMONSTRATIVES[draft.demonstrative] == "it" else "them"
     elif bare and not draft.empty_head and (draft.count is not None or draft.every):
         draft.pronoun = "them"  # "both", "all", "the two"
     if draft.ordinal is not None:
@@ -548,7 +335,7 @@ def _settle_ordinal(draft: _Draft) -> None:
     ordinal = draft.ordinal or 1
     if draft.ordinal_from is None and draft.side not in (None, "middle"):
         side: Side = draft.side or "left"
-        draft.ordinal_from = side if ordinal > 0 else _OPPOSITE[side]
+        draft.ordinal_from = side if ordinal > 0 else OPPOSITE_SIDES[side]
         draft.side = None
     draft.ordinal_from = draft.ordinal_from or "left"
 
@@ -561,12 +348,4 @@ def _is_plural(draft: _Draft, head: str | None) -> bool:
     singled = draft.partitive and (draft.ordinal is not None or draft.side is not None)
     if singled or (draft.partitive and draft.empty_head and not draft.plural):
         return False  # "the first of the books", "one of the cups"
-    return draft.plural or _is_plural_word(head)
-
-
-def _is_plural_word(head: str | None) -> bool:
-    """A heuristic, since the parser knows no types: "books", "glasses", not "glass", "bus"."""
-    if head is None:
-        return False
-    word = head.split()[-1].casefold()
-    return len(word) > 2 and word.endswith("s") and not word.endswith(("ss", "us", "is"))
+    return draft.plural or is_plural_word(head)

@@ -24,12 +24,13 @@ built once per process, which the chat, the scripts and the tests share.
 from __future__ import annotations
 
 import math
+import re
 import threading
 from collections.abc import Iterable, Sequence
 from dataclasses import replace
 from functools import cache
 
-from scenechat.grounding.object_phrase import parse_object_phrase
+from scenechat.grounding import parse_object_phrase
 from scenechat.language.english import english_words
 from scenechat.language.intent_model import Scores
 from scenechat.language.language_model import LanguageModel
@@ -100,7 +101,8 @@ class Reader:
             whole = best = replace(self._read_one(text, known, thing_words), said=text)
             if self._unsure(whole):
                 for clause in clauses(text):
-                    reading = replace(self._read_one(clause, known, thing_words), said=clause)
+                    read = self._read_one(clause, known, thing_words)
+                    reading = replace(read, said=clause, from_clause=True)
                     if not _points_back(reading) and self._rank(reading) >= self._rank(best):
                         best = reading
         return _with_phrases(best)
@@ -108,6 +110,8 @@ class Reader:
     def _unsure(self, reading: Reading) -> bool:
         """A reading of a whole message that its clauses may do better than."""
         request = reading.request
+        if request.intent == "out_of_domain" and request.confidence >= self.settings.ask_below:
+            return False  # the whole message is something the robot does not do
         sure = request.confidence >= self.settings.confirm_below and complete(request)
         return self.refused(reading) or not sure or reading.runner_up is not None
 
@@ -237,6 +241,8 @@ class Reader:
                     bonus -= settings.unknown_thing_cost
                 elif intent in ABOUT_OBJECTS and _points_at_a_scene(reading, names, wording):
                     bonus -= settings.unknown_thing_cost  # "the tea corner ..., get rid of it"
+                if intent == "edit" and _EDITING.search(wording.plain) is None:
+                    bonus -= settings.unknown_thing_cost  # "is the cup in front of the book?"
             elif intent in NEEDS:
                 bonus = -0.1  # the intent would want slots no template could find
             combined.append((intent, score + bonus))
@@ -293,6 +299,14 @@ def _things_named(reading: SlotReading, things: frozenset[str]) -> bool:
     return all(names_a_thing(s, things=things) for s in said)  # "cpu": a slip of "cup"
 
 
+_EDITING = re.compile(
+    r"\b(?:move|moves|moving|put|place|shift|slide|push|pull|nudge|take|remove|delete|drop|"
+    r"swap|switch|exchange|trade|set|add|bring|get|lift|raise|lower|show|load|display|go|"
+    r"change|give|make|want|need|stick|pop|lay|position|stand|carry|drag|scoot|bump|toss|"
+    r"throw|clear|scene|table|demo|away|off|left|right|back|forward|up|down|closer|farther|"
+    r"further|xnumber|cm|m)\b"
+)
+"""Words an edit of the table is said with: a verb of moving, or where to ("C left 10 cm")."""
 _POINTERS = frozenset({"it", "that", "this", "them", "that one", "this one"})
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Literal, get_args
 
-from scenechat.grounding.object_phrase import ObjectPhrase
+from scenechat.grounding import ObjectPhrase
 
 Intent = Literal[
     "teach",

@@ -42,6 +42,8 @@ class Reading:
     runner_up: Request | None = None
     said: str = ""
     """The words the request was read from: the whole utterance, or one clause of it."""
+    from_clause: bool = False
+    """Read from one clause of a longer message, the rest of which may take it back."""
 
 
 _DISLOCATED = re.compile(
@@ -60,7 +62,8 @@ def undislocated(text: str, things: frozenset[str]) -> str:
         return text
     phrase = found["phrase"].strip()
     words = phrase.casefold().split()
-    if not words or not any(w in things for w in words) or len(words) > 8:
+    named = any(w in things or w in _STAND_INS for w in words) or bool(_ID.fullmatch(words[-1]))
+    if not words or not named or len(words) > 8:
         return text
     if words[0] not in ("the", "a", "an", "this", "that", "my") and not _ID.fullmatch(words[-1]):
         phrase = "the " + phrase
@@ -68,6 +71,7 @@ def undislocated(text: str, things: frozenset[str]) -> str:
 
 
 _ID = re.compile(r"[a-z]\d*")
+_STAND_INS = frozenset({"one", "thing", "object", "item", "ones", "things"})
 CLAUSE_FROM_WORDS = 8
 """A message this long is read clause by clause too."""
 _CLAUSE_BREAK = re.compile(
@@ -80,7 +84,8 @@ _CLAUSE_BREAK = re.compile(
 def clauses(text: str) -> list[str]:
     if len(text.split()) < CLAUSE_FROM_WORDS:
         return []
-    return [c.strip(" ,") for c in _CLAUSE_BREAK.split(text) if len(c.split()) >= 1]
+    found = [c.strip(" ,") for c in _CLAUSE_BREAK.split(text) if c.split()]
+    return found if len(found) > 1 else []
 
 
 def refused(reading: Reading, *, ask_below: float = 0.45) -> bool:
@@ -145,7 +150,9 @@ def about_what_exists(
                 confidence=request.confidence,
                 corrected=request.corrected,
             )
-    on_the_table = request.intent in ABOUT_OBJECTS and request.action != "put"
+    on_the_table = (request.intent in ABOUT_OBJECTS and request.action != "put") or (
+        request.intent == "describe" and request.object is not None
+    )
     if on_the_table and not names_a_thing(
         request.object, request.landmark, things=things
     ):  # "where is Rome"

@@ -12,11 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from scenechat.grounding import Frame, PerceivedObject, demo_frame, parse_frame
-from scenechat.grounding.editing import (
+from scenechat.grounding.composed_places import (
     COMPOSED_PLACES,
-    STEP_M,
     TABLE_EXTENT_M,
-    Move,
     added,
     landmarks_needed,
     moved_away_from,
@@ -25,8 +23,8 @@ from scenechat.grounding.editing import (
     placed,
     swapped,
     with_object_between,
-    with_placed,
 )
+from scenechat.grounding.editing import STEP_M, Move, with_placed
 from scenechat.grounding.errors import EditRefusedError
 
 # S1: B at (-.15, .40, .02), D at (.15, .42, .02), both books of 15 x 22 x 4 cm.

@@ -112,6 +112,8 @@ def test_tab_completes_phrases_and_scene_names(terminal: Terminal) -> None:
     terminal.type("where is the bo\t")  # the demo table's books: B 1.00, D .80
     terminal.wait_for("where is the book")  # completion runs in the background: wait for it
     terminal.type("\r")
+    terminal.wait_for("Which one do you mean: B (1.00) or D (0.80)?")  # two books: it asks
+    terminal.type("the left one\r")
     terminal.wait_for("B (a book, 1.00) is left of D (0.90).")
     terminal.wait_for("you>")
     terminal.type("quit\r")
