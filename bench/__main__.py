@@ -28,13 +28,16 @@ def main() -> int:
             "session",
             "ros",
             "understanding",
+            "reader",
+            "objects",
         ],
         help="run only these groups",
     )
     parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
     options = parser.parse_args()
     groups = options.only or [
-        "scale", "m1", "reference", "recording", "latency", "session", "understanding"
+        "scale", "m1", "reference", "recording", "latency", "session", "understanding",
+        "reader", "objects",
     ]  # fmt: skip
     report: dict[str, Any] = {
         "machine": {
@@ -77,6 +80,14 @@ def main() -> int:
         from bench import understanding  # noqa: PLC0415
 
         report["understanding"] = understanding.run()
+    if "reader" in groups:
+        from bench import reader  # noqa: PLC0415
+
+        report["reader"] = reader.run(quick=options.quick)
+    if "objects" in groups:
+        from bench import objects  # noqa: PLC0415
+
+        report["objects"] = objects.run()
     if options.json:
         Path(options.json).write_text(
             json.dumps(report, indent=2, default=_plain), encoding="utf-8"

@@ -1250,9 +1250,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     run = Run(language, sets, data, args.cache, report)
     for name, make in (
         ("tfidf", run.tfidf),
+        ("fasttext", run.fasttext),  # before torch: trained after it, fastText hit NaN
         ("model2vec", run.model2vec),
         ("minilm", run.minilm),
-        ("fasttext", run.fasttext),
     ):
         if name in chosen:
             run.attempt(name, make)
