@@ -12,11 +12,12 @@ import re
 from dataclasses import replace
 
 from scenechat.dialogue import replies
+from scenechat.dialogue.caution import plausible_name
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.explanations import explanation
 from scenechat.dialogue.questions import AskName
 from scenechat.dialogue.turn import Turn
-from scenechat.language.request import Request
+from scenechat.language import Reading, Request
 from scenechat.memory import SceneNameError, UnknownSceneError, checked_name
 
 _CORRECTING = re.compile(
@@ -26,14 +27,34 @@ _CORRECTING = re.compile(
 """How a correction starts: "no wait, call it a study desk", "actually, name it ..."."""
 
 
-def as_correction(ctx: Context, utterance: str, request: Request) -> Request:
-    """A teach said as a correction right after a teach ("no wait, call it a study desk") is
-    that correction: renaming what was just taught, not teaching a second scene."""
-    if request.intent != "teach" or ctx.just_taught is None or not request.name:
-        return request
-    if not _CORRECTING.match(utterance):
-        return request
-    return replace(request, intent="correct", new_name=request.name, name=None)
+def as_correction(ctx: Context, utterance: str, reading: Reading) -> Reading:
+    """Right after a teach, a correction of it: "no wait, call it a study desk" renames what
+    was just taught rather than teaching a second scene, whichever of the two readings the
+    reader put first; a new name that is only a filler ("wait", "sorry") is none."""
+    if ctx.just_taught is None:
+        return reading
+    for request in (reading.request, reading.runner_up):
+        if request is None:
+            continue
+        if request.intent == "correct" and _a_new_name(request.new_name):
+            return Reading(replace(request, confidence=1.0), said=reading.said)
+        correcting = _CORRECTING.match(utterance) is not None
+        if request.intent == "teach" and correcting and _a_new_name(request.name):
+            meant = replace(
+                request, intent="correct", new_name=request.name, name=None, confidence=1.0
+            )
+            return Reading(meant, said=reading.said)
+    return reading
+
+
+def _a_new_name(name: str | None) -> bool:
+    words = (name or "").casefold().split()
+    return bool(words) and not set(words) <= _NOT_A_NAME and plausible_name(name or "")
+
+
+_NOT_A_NAME = frozenset(
+    {"wait", "sorry", "no", "not", "that", "it", "this", "actually", "oops", "meant", "mean"}
+)
 
 
 def correct(ctx: Context, utterance: str, request: Request) -> Turn:

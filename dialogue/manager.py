@@ -270,9 +270,13 @@ class DialogueManager:
 
     def _answered(self, utterance: str, reading: Reading) -> Turn:
         """The turn, and what it taught: "no, call it X" may correct that on the next turn."""
+        ctx = self.context
+        version, table = self.memory.version, ctx.world.frame
         turn = self._answered_now(utterance, reading)
-        taught = turn.learned if turn.intent in ("teach", "correct") else None
-        self.context.just_taught = taught
+        if turn.intent in ("teach", "correct") and turn.learned is not None:
+            ctx.just_taught = turn.learned
+        elif self.memory.version != version or ctx.world.frame is not table:
+            ctx.just_taught = None  # something else changed since: nothing to correct now
         return turn
 
     def _remember_question(self, request: Request, turn: Turn) -> None:
@@ -288,9 +292,8 @@ class DialogueManager:
             again = elided(utterance, ctx.last_question)
             if again is not None and ctx.question is None:  # "and the other one?"
                 reading = Reading(again, said=utterance)
-        request = as_correction(ctx, utterance, reading.request)
-        if request is not reading.request:  # said as a correction: no other reading to offer
-            reading = Reading(request)
+        reading = as_correction(ctx, utterance, reading)
+        request = reading.request
         question, ctx.question = ctx.question, None
         if question is not None:
             answered = answer_question(ctx, utterance, request, question)

@@ -21,19 +21,25 @@ from scenechat.grounding.frame import (
     parse_frame,
     parse_frame_text,
 )
-from scenechat.grounding.object_phrase import ObjectPhrase, parse_object_phrase
-from scenechat.grounding.referring import (
-    DEFAULT_SYNONYMS,
-    Mention,
+from scenechat.grounding.object_degrees import (
+    BETWEEN,
     Related,
-    Resolution,
     placement,
     related_to,
     relation_degrees,
     relation_holds,
+    resolve_region,
+)
+from scenechat.grounding.object_phrase import ObjectPhrase, parse_object_phrase
+from scenechat.grounding.phrase_words import RELATION_PHRASES, relation_named, split_relation
+from scenechat.grounding.referring import (
+    CLOSE_DEGREES,
+    DEFAULT_SYNONYMS,
+    PLURAL_CUT,
+    Mention,
+    Resolution,
     resolve,
     resolve_phrase,
-    resolve_region,
 )
 from scenechat.grounding.scene import GroundedScene, RelationDegree, ground
 from scenechat.grounding.spatial import directional_degrees
@@ -41,13 +47,17 @@ from scenechat.grounding.stream import FrameStream
 from scenechat.grounding.vocabulary import CONVERSES, GEOMETRIC_RELATIONS, RELATION_LABELS
 
 __all__ = [
+    "BETWEEN",
+    "CLOSE_DEGREES",
     "CONVERSES",
     "DEFAULT_DEMO_SCENE",
     "DEFAULT_SIZE_M",
     "DEFAULT_SYNONYMS",
     "DEMO_SCENES",
     "GEOMETRIC_RELATIONS",
+    "PLURAL_CUT",
     "RELATION_LABELS",
+    "RELATION_PHRASES",
     "Frame",
     "FrameError",
     "FrameStream",
@@ -74,7 +84,9 @@ __all__ = [
     "related_to",
     "relation_degrees",
     "relation_holds",
+    "relation_named",
     "resolve",
     "resolve_phrase",
     "resolve_region",
+    "split_relation",
 ]

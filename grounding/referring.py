@@ -15,9 +15,9 @@ singular phrase are closer than CLOSE_DEGREES the phrase is `ambiguous` and the 
 word that is no known type gets a "did you mean" from the type names. docs/semantics.md,
 "Object phrases", has every law with worked numbers.
 
-The degree laws, table regions and yes/no checks are `grounding/object_degrees.py`'s, the words
-`grounding/phrase_words.py`'s; the names of theirs this module has always exported
-(RELATION_PHRASES, relation_holds, resolve_region, ...) it exports still.
+The degree laws, table regions and yes/no checks live in `grounding/object_degrees.py`, the
+words in `grounding/phrase_words.py`; the names of theirs that callers import from here
+(RELATION_PHRASES, relation_holds, resolve_region, ...) are in this module's `__all__` too.
 """
 
 from __future__ import annotations

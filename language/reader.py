@@ -318,13 +318,15 @@ def _points_back(reading: Reading) -> bool:
 
 
 def _points_at_a_scene(reading: SlotReading, names: Names, wording: Wording) -> bool:
-    """An object phrase that only points back ("it") in an utterance that says a learned
-    scene's name and nothing on a table: "it" is the scene."""
+    """An object phrase about a learned scene rather than a thing: one that only points back
+    ("it") in an utterance that says a scene's name ("the tea corner was a mistake, get rid
+    of it"), or one that holds a scene's name ("a photo of grandma's kitchen")."""
     said = str(reading.slots.get("object", "")).casefold()
-    if said not in _POINTERS:
-        return False
-    words = [w.text for w in wording.words]
-    return any(names.longest_at(words, k) for k in range(len(words)))
+    if said in _POINTERS:
+        words = [w.text for w in wording.words]
+        return any(names.longest_at(words, k) for k in range(len(words)))
+    phrase = said.split()
+    return any(names.longest_at(phrase, k) for k in range(len(phrase)))
 
 
 def _with_phrases(reading: Reading) -> Reading:

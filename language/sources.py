@@ -108,6 +108,16 @@ def _form_block(form: Mapping[str, Any], batches: Sequence[Batch]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _build_word_list() -> None:
+    from scenechat.language.english import WORDS_FILE, build_word_list  # noqa: PLC0415
+
+    try:
+        build_word_list(Path(__file__).resolve().parent / WORDS_FILE)
+    except ImportError:
+        print("wordfreq is not installed (pip install -e '.[train]'): the English word list "
+              "is left as it is")  # fmt: skip
+
+
 def _toml_value(value: Any) -> str:
     """A TOML literal for the few shapes forms.toml holds: strings, lists of them, tables of
     strings and booleans."""
@@ -125,7 +135,9 @@ def _toml_value(value: Any) -> str:
 
 def build(*, target: Path = BUILT) -> Path:
     """Write language.toml from the sources (to a temporary name, then renamed: a failed
-    build leaves the old file)."""
+    build leaves the old file), and the English word list when wordfreq (the `train` extra)
+    is installed."""
+    _build_word_list()
     text = built_text()
     tomllib.loads(text)  # what is written must read back
     partial = target.with_suffix(".toml.partial")

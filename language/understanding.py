@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from scenechat.language.name_grounding import clean_name
 from scenechat.language.request import Intent, Request
@@ -124,6 +124,17 @@ def corrected_text(wording: Wording, *, keep: frozenset[int]) -> str | None:
     return " ".join(text.split()).rstrip(".!?")
 
 
+_POINTERS = frozenset({"it", "that", "this", "them", "all that"})
+_THE_WHOLE_TABLE = frozenset(
+    {"table", "current", "present", "this", "it", "here", "now", "layout", "arrangement", "setup",
+     "set", "up", "scene", "configuration", "whole", "everything", "all", "you", "see", "can",
+     "perceive", "are", "seeing", "looking", "at", "in", "front", "of", "the", "what", "for",
+     "me", "there", "is", "on", "thing", "things", "stuff", "situation", "you're", "youre",
+     "pls", "please", "currently", "right", "we", "i", "have", "got", "entire", "full", "lot"}
+)  # fmt: skip
+"""Words that, all together, say the table itself ("the current scene", "everything you see")."""
+
+
 def about_what_exists(
     request: Request, *, names: Mapping[str, str], things: frozenset[str], confirm_below: float
 ) -> Request:
@@ -150,6 +161,12 @@ def about_what_exists(
                 confidence=request.confidence,
                 corrected=request.corrected,
             )
+    if request.intent == "forget" and (request.name or "").casefold() in _POINTERS:
+        return replace(request, intent="no", name=None)  # "forget it": never mind
+    if request.intent == "describe" and request.object is not None:
+        words = set(request.object.casefold().split())
+        if words <= _THE_WHOLE_TABLE:  # "describe the current scene": the table
+            return replace(request, object=None)
     on_the_table = (request.intent in ABOUT_OBJECTS and request.action != "put") or (
         request.intent == "describe" and request.object is not None
     )

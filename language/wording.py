@@ -99,6 +99,7 @@ SPELLINGS: Mapping[str, str] = {
     "forwards": "forward",
     "okay": "ok",
     "alright": "all right",
+    "nevermind": "never mind",
     "goodbye": "good bye",
 }
 """One spelling for each word the language knows in two (the reader's is British); units
