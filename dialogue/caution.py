@@ -55,9 +55,9 @@ _VERDICTS = frozenset(
     {"fun", "weird", "cool", "great", "good", "bad", "nice", "easy", "hard", "impossible",
      "boring", "amazing", "awesome", "terrible", "awful", "silly", "strange", "funny",
      "interesting", "confusing", "wrong", "right", "fine", "ok", "okay", "done", "enough",
-     "wonderful", "lovely", "beautiful", "ugly", "messy", "perfect", "broken", "slow", "fast",
+     "wonderful", "lovely", "perfect", "broken", "slow", "fast",
      "crazy", "stupid", "annoying", "ridiculous", "tricky", "difficult", "simple", "useless",
-     "brilliant", "excellent", "rubbish", "sad", "exciting", "tiring", "new", "old", "it",
+     "brilliant", "excellent", "rubbish", "sad", "exciting", "tiring", "it",
      "that", "this", "thing", "mine", "yours"}
 )  # fmt: skip
 """What "this is X" says when it judges rather than names: "this is fun", "this is weird"."""
@@ -69,7 +69,12 @@ _NO_SCENE = frozenset(
 
 
 def should_ask(
-    utterance: str, request: Request, *, things: frozenset[str], from_clause: bool = False
+    utterance: str,
+    request: Request,
+    *,
+    things: frozenset[str],
+    on_table: frozenset[str] = frozenset(),
+    from_clause: bool = False,
 ) -> bool:
     """Whether a change read from `utterance` must be confirmed before it is carried out. A
     change read from one clause of a longer message (`from_clause`) is always confirmed: the
@@ -80,6 +85,8 @@ def should_ask(
         return _SHOWN.search(utterance) is None  # "move the other one" shows nothing
     if from_clause or _said_about(utterance):
         return True
+    if request.intent == "teach":  # "this is a book" with a book on the table: the object?
+        return not plausible_name(request.name or "", things=on_table)
     unlike = _UNLIKE.get((request.intent, request.action))
     return unlike is not None and unlike(utterance, request, things)
 
@@ -123,10 +130,6 @@ def plausible_name(name: str, *, things: frozenset[str] = frozenset()) -> bool:
     return not all(word in things for word in words)
 
 
-def _unlike_a_name(_: str, request: Request, things: frozenset[str]) -> bool:
-    return not plausible_name(request.name or "", things=things)
-
-
 def _unlike_a_rename(_: str, request: Request, __: frozenset[str]) -> bool:
     return not _names_a_new_name(request)
 
@@ -150,7 +153,6 @@ _NOT_AN_OBJECT = frozenset(
 
 
 _UNLIKE: dict[tuple[str, str | None], Callable[[str, Request, frozenset[str]], bool]] = {
-    ("teach", None): _unlike_a_name,
     ("rename", None): _unlike_a_rename,
     ("edit", "put"): _unlike_a_put,
     ("edit", "move"): _unlike_an_object,

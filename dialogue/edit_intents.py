@@ -84,15 +84,17 @@ def _landmarks(ctx: Context, utterance: str, relation: str, phrase: str) -> tupl
     return one if isinstance(one, Turn) else (one[0],)
 
 
-def _targets(ctx: Context, utterance: str, phrase: str) -> tuple[str, ...] | Turn:
-    """The demo-table objects a move or removal is about ("both books" is two), or the turn
-    that asks or says why not."""
-    found = referred_objects(ctx, utterance, "edit", phrase)
+def _moved(
+    ctx: Context, utterance: str, phrase: str, *, excluding: tuple[str, ...] = ()
+) -> tuple[str, ...] | Turn:
+    """The objects a change is made to: singled out, fitting well enough, never a landmark of
+    the same change ("put the book on D" on a table of two books is the other one)."""
+    found = referred_objects(ctx, utterance, "edit", phrase, acting=True, excluding=excluding)
     return found if isinstance(found, Turn) else tuple(i for i, _ in found)
 
 
 def _move(ctx: Context, utterance: str, request: Request) -> Turn:
-    targets = _targets(ctx, utterance, request.object or "")
+    targets = _moved(ctx, utterance, request.object or "")
     if isinstance(targets, Turn):
         return targets
     direction = request.direction or "left"
@@ -114,13 +116,13 @@ def _move(ctx: Context, utterance: str, request: Request) -> Turn:
 
 def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
     """ "move the cup next to D", "move them behind the laptop" (each of them, in turn)."""
-    targets = _targets(ctx, utterance, request.object or "")
-    if isinstance(targets, Turn):
-        return targets
     relation = request.relation or "near"
     landmarks = _landmarks(ctx, utterance, relation, request.landmark or "")
     if isinstance(landmarks, Turn):
         return landmarks
+    targets = _moved(ctx, utterance, request.object or "", excluding=landmarks)
+    if isinstance(targets, Turn):
+        return targets
     if set(targets) & set(landmarks):
         onto = {"above": "onto", "below": "under"}.get(relation, _place_words(relation))
         itself = next(i for i in targets if i in landmarks)
@@ -157,15 +159,17 @@ def _place_words(relation: str) -> str:
 def _swap(ctx: Context, utterance: str, request: Request) -> Turn:
     """ "swap B and D", "swap the two books", "swap them"."""
     if request.landmark:
-        first = referred_object(ctx, utterance, "edit", request.object or "")
+        first = referred_object(ctx, utterance, "edit", request.object or "", acting=True)
         if isinstance(first, Turn):
             return first
-        second = referred_object(ctx, utterance, "edit", request.landmark)
+        second = referred_object(
+            ctx, utterance, "edit", request.landmark, acting=True, excluding=(first[0],)
+        )
         if isinstance(second, Turn):
             return second
         pair = (first[0], second[0])
     else:
-        both = referred_objects(ctx, utterance, "edit", request.object or "", count=2)
+        both = referred_objects(ctx, utterance, "edit", request.object or "", count=2, acting=True)
         if isinstance(both, Turn):
             return both
         pair = (both[0][0], both[1][0])
@@ -179,7 +183,7 @@ def _swap(ctx: Context, utterance: str, request: Request) -> Turn:
 
 
 def _remove(ctx: Context, utterance: str, request: Request) -> Turn:
-    targets = _targets(ctx, utterance, request.object or "")
+    targets = _moved(ctx, utterance, request.object or "")
     if isinstance(targets, Turn):
         return targets
     frame = ctx.world.frame

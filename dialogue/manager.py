@@ -127,9 +127,12 @@ def _unclear(ctx: Context, utterance: str, reading: Reading) -> Turn | None:
         return ctx.turn(
             utterance, "clarify", f"Did you mean \u201c{request.corrected}\u201d? (yes/no)"
         )
-    things = ctx.reader.model.things | {t.casefold() for t in _things(ctx.world, ctx.synonyms)}
+    on_table = frozenset(t.casefold() for t in _things(ctx.world, ctx.synonyms))
+    things = ctx.reader.model.things | on_table
     if (
-        should_ask(utterance, request, things=things, from_clause=reading.from_clause)
+        should_ask(
+            utterance, request, things=things, on_table=on_table, from_clause=reading.from_clause
+        )
         or (request.intent == "undo" and not ctx.changed_here())
         or (
             request.intent in MEMORY_CHANGING

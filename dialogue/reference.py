@@ -12,6 +12,7 @@ difference in their type degrees (a book seen less clearly is no less a book tha
 from __future__ import annotations
 
 import re
+from collections.abc import Collection
 from dataclasses import replace
 
 from scenechat.dialogue import replies
@@ -23,17 +24,20 @@ from scenechat.grounding import ObjectPhrase, Resolution, parse_object_phrase, r
 
 _AND = re.compile(r"\s+(?:and|&)\s+|\s*,\s*", re.IGNORECASE)
 _ONE_OF = re.compile(r"\s*(?:just |only )?(?:one|any|either) (?:of )?(?:the|them|those)\b", re.I)
+ACT_FROM = 0.5
+"""A change is made only to an object that fits its phrase at least this well."""
 KIND_SURE = 0.5
 """Objects of a kind to at least this are each "the book" a bare kind may mean."""
 OFFERED = 3
 """How many candidates "which one do you mean?" names."""
 
 
-def resolution(ctx: Context, phrase: str) -> Resolution:
+def resolution(ctx: Context, phrase: str, *, excluding: Collection[str] = ()) -> Resolution:
     """The objects `phrase` may mean, with degrees, given what was mentioned before. A bare
     id is that object even when it is spelt like an article ("plate A", "between A and C");
     "the other book" as a landmark with nothing mentioned is any other book ("the glass
-    behind the other glass")."""
+    behind the other glass"). Objects `excluding` are never meant ("put the book on D": not
+    D)."""
     bare = phrase.strip().casefold().removeprefix("the ").strip(" ?.!")
     ids = {o.id.casefold(): o.id for o in ctx.world.frame.objects}
     if bare in ids:
@@ -41,7 +45,11 @@ def resolution(ctx: Context, phrase: str) -> Resolution:
     parsed = parse_object_phrase(phrase)
     if not ctx.mentioned:
         parsed = _without_other(parsed)
-    return resolve_phrase(ctx.world, parsed, synonyms=ctx.synonyms, mentioned=tuple(ctx.mentioned))
+    found = resolve_phrase(ctx.world, parsed, synonyms=ctx.synonyms, mentioned=tuple(ctx.mentioned))
+    if excluding and found.candidates:
+        kept = tuple(c for c in found.candidates if c[0] not in excluding)
+        found = replace(found, candidates=kept) if kept else found
+    return found
 
 
 def _without_other(phrase: ObjectPhrase) -> ObjectPhrase:
@@ -79,12 +87,21 @@ def _bare_kind(phrase: ObjectPhrase) -> bool:
 
 
 def referred_object(
-    ctx: Context, utterance: str, intent: str, phrase: str, found: Resolution | None = None
+    ctx: Context,
+    utterance: str,
+    intent: str,
+    phrase: str,
+    found: Resolution | None = None,
+    *,
+    acting: bool = False,
+    excluding: Collection[str] = (),
 ) -> tuple[str, float] | Turn:
     """The one object a phrase refers to with its degree, or the turn that asks or says why
-    not (`found`: the phrase already resolved, when the caller needed that first)."""
+    not (`found`: the phrase already resolved, when the caller needed that first). A change
+    (`acting`) is made only to an object that fits the phrase to at least `ACT_FROM`: one that
+    fits it less is asked about ("Do you mean D (0.35)?")."""
     if found is None:
-        found = resolution(ctx, phrase)
+        found = resolution(ctx, phrase, excluding=excluding)
     if ctx.chosen is not None and ctx.chosen[0] == phrase:
         chosen = [c for c in found.candidates if c[0] == ctx.chosen[1]]
         if chosen:
@@ -93,21 +110,29 @@ def referred_object(
     if not found.candidates:
         return not_found(ctx, utterance, intent, phrase, found)
     unclear = found.ambiguous or _kind_unclear(phrase, found)
-    if unclear or (found.plural and len(found.candidates) > 1):
+    weak = acting and found.candidates[0][1] < ACT_FROM
+    if unclear or weak or (found.plural and len(found.candidates) > 1):
         return which(ctx, utterance, phrase, found)
     ctx.mention(found.candidates[0][0])
     return found.candidates[0]
 
 
 def referred_objects(
-    ctx: Context, utterance: str, intent: str, phrase: str, *, count: int | None = None
+    ctx: Context,
+    utterance: str,
+    intent: str,
+    phrase: str,
+    *,
+    count: int | None = None,
+    acting: bool = False,
+    excluding: Collection[str] = (),
 ) -> tuple[tuple[str, float], ...] | Turn:
     """All the objects a phrase means ("both books", "them", "B and D"): one or more, or the
     turn that asks; `count` objects exactly when a caller needs that many."""
     parts = [p for p in _AND.split(phrase) if p.strip()]
     if len(parts) > 1:  # "B and D", "the cup and the left book": each one of its own
-        return _each_of(ctx, utterance, intent, parts)
-    found = resolution(ctx, phrase)
+        return _each_of(ctx, utterance, intent, parts, acting=acting)
+    found = resolution(ctx, phrase, excluding=excluding)
     if not found.candidates:
         return not_found(ctx, utterance, intent, phrase, found)
     if _ONE_OF.match(phrase):  # "one of the books": one of them, which is not said
@@ -117,7 +142,7 @@ def referred_objects(
             else found.candidates[:1]
         )
     if not found.plural:
-        one = referred_object(ctx, utterance, intent, phrase, found)
+        one = referred_object(ctx, utterance, intent, phrase, found, acting=acting)
         return one if isinstance(one, Turn) else (one,)
     meant = found.candidates
     if count is not None and len(meant) != count:
@@ -129,11 +154,11 @@ def referred_objects(
 
 
 def _each_of(
-    ctx: Context, utterance: str, intent: str, parts: list[str]
+    ctx: Context, utterance: str, intent: str, parts: list[str], *, acting: bool
 ) -> tuple[tuple[str, float], ...] | Turn:
     each: list[tuple[str, float]] = []
     for part in parts:
-        one = referred_object(ctx, utterance, intent, part)
+        one = referred_object(ctx, utterance, intent, part, acting=acting)
         if isinstance(one, Turn):
             return one
         each.append(one)

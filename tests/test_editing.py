@@ -101,11 +101,11 @@ def boxes_overlap(frame: Frame) -> list[tuple[str, str]]:
 
 
 def test_a_cup_put_right_of_the_book_goes_into_free_space_beyond_d() -> None:
-    """The issue's case: on scene 1 the book is B (1.00 against D's .80), and a step right of B
-    is where D lies. The cup goes on along +x to the first free spot of the 1 cm grid: D's right
+    """The issue's case: on scene 1, a step right of book B is where D lies. The cup goes on
+    along +x to the first free spot of the 1 cm grid: D's right
     face at .15 + .075 = .225, plus the cup's half .04, is .265, so x = .27."""
     manager = DialogueManager(SceneMemory.open(IN_MEMORY))
-    reply = manager.handle("put a cup to the right of the book").reply
+    reply = manager.handle("put a cup to the right of book B").reply
     assert reply.startswith("I put a cup (C) right of B.")
     cup = next(o for o in manager.world.frame.objects if o.id == "C")
     assert cup.position_in_table_m == pytest.approx((0.27, 0.40, 0.05))

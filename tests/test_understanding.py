@@ -310,19 +310,23 @@ HELD_OUT_FLOOR = {
     "test": {"intent_accuracy": 0.985, "slot_exact_match": 0.97},
     "test2": {"intent_accuracy": 0.97, "slot_exact_match": 0.965},
     "test3": {"intent_accuracy": 0.97, "slot_exact_match": 0.95},
+    "test4": {"intent_accuracy": 0.95, "slot_exact_match": 0.92},
 }
 HELD_OUT_CEILING = {
     "test": {"out_of_domain_acted_on": 0.02},
     "test2": {"out_of_domain_acted_on": 0.02},
     "test3": {"out_of_domain_acted_on": 0.02},
+    "test4": {"out_of_domain_acted_on": 0.02},
 }
 """The figures measured (bench/results: test 0.994 / 0.981 / 0.000, test2 0.979 / 0.975 /
 0.011, test3 0.981 / 0.962 / 0.000, its first and only measurement), less a rounding margin of
 a few lines: the language may get better, never worse, without this test being moved on
-purpose. test2 has been read while working since; test and test3 have not."""
+purpose. test2 has been read while working since; test and test3 have not. test4 (speaking
+styles, written in session 6) was first scored on the finished reader of that session: 0.956 /
+0.928 / 0.000; its floor is below that by a rounding margin."""
 
 
-@pytest.mark.parametrize("corpus_name", ["test", "test2", "test3"])
+@pytest.mark.parametrize("corpus_name", ["test", "test2", "test3", "test4"])
 def test_accuracy_on_the_corpora_written_apart_does_not_fall(corpus_name: str) -> None:
     reader = default_reader()
     figures = evaluate_lines(
