@@ -9,11 +9,14 @@ and understanding are all read from here.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import re
 import textwrap
 import tomllib
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import cached_property
 from importlib import resources
 from typing import Any, cast
 
@@ -52,45 +55,125 @@ class Form:
     examples: tuple[Example, ...]
 
 
-@dataclass(frozen=True, slots=True)
 class Description:
     """The language as one value: its forms (with their examples), the words for things, and
-    the text it was read from (what anything built from it is keyed by)."""
+    the text it was read from (what anything built from it is keyed by).
 
-    text: str
-    forms: tuple[Form, ...]
-    things: frozenset[str]
-    """Words for what stands on a table ("kettle", "stapler"): read as an object wherever
-    they are said, and what makes "where is the kettle" a question about the table."""
+    Reading the examples out of language.toml takes about half a second, and only building
+    the trained files needs them: the package also ships the forms without their examples
+    (`outline.json`, written by `build`), which is what answering an utterance needs, so a
+    start with the shipped files never parses the examples at all."""
+
+    def __init__(
+        self,
+        text: str,
+        *,
+        forms: tuple[Form, ...] | None = None,
+        outline: tuple[Form, ...] | None = None,
+        things: frozenset[str] | None = None,
+    ) -> None:
+        self.text = text
+        self._forms = forms
+        self._outline = outline
+        self._things = things
 
     @classmethod
     def parse(cls, text: str) -> Description:
         """The description in `text` (language.toml), checked: a bad form or slot is refused."""
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as error:
-            raise LanguageSourceError(f"language.toml: not TOML ({error})") from error
-        forms = tuple(_form(entry) for entry in data.get("form", ()))
-        things = frozenset(str(word).casefold() for word in data.get("things", ()))
-        return cls(text=text, forms=forms, things=things)
+        described = cls(text)
+        _ = described.forms  # read now: a malformed language is refused here, not mid-chat
+        return described
 
     @classmethod
     def shipped(cls) -> Description:
-        """The package's own language.toml."""
-        return cls.parse(shipped_text())
+        """The package's own language.toml, with its shipped outline when it is of this text."""
+        text = shipped_text()
+        outline = _shipped_outline(text)
+        if outline is None:
+            return cls.parse(text)
+        forms, things = outline
+        return cls(text, outline=forms, things=things)
+
+    @cached_property
+    def _data(self) -> Mapping[str, Any]:
+        try:
+            return tomllib.loads(self.text)
+        except tomllib.TOMLDecodeError as error:
+            raise LanguageSourceError(f"language.toml: not TOML ({error})") from error
+
+    @cached_property
+    def forms(self) -> tuple[Form, ...]:
+        """Every form with its examples, in the order help lists them."""
+        if self._forms is None:
+            self._forms = tuple(_form(entry) for entry in self._data.get("form", ()))
+        return self._forms
+
+    @cached_property
+    def outline(self) -> tuple[Form, ...]:
+        """Every form without its examples: what reading an utterance needs of them."""
+        if self._outline is None:
+            self._outline = tuple(replace(form, examples=()) for form in self.forms)
+        return self._outline
+
+    @cached_property
+    def things(self) -> frozenset[str]:
+        """Words for what stands on a table ("kettle", "stapler"): read as an object wherever
+        they are said, and what makes "where is the kettle" a question about the table."""
+        if self._things is None:
+            self._things = frozenset(str(w).casefold() for w in self._data.get("things", ()))
+        return self._things
 
     def form(self, form_id: str) -> Form | None:
-        return next((f for f in self.forms if f.id == form_id), None)
+        return next((f for f in self.outline if f.id == form_id), None)
 
     def help_text(self) -> str:
         """What `help` says: each form's phrasings and what it does."""
-        return help_text(self.forms)
+        return help_text(self.outline)
 
     def readme_table(self) -> str:
-        return readme_table(self.forms)
+        return readme_table(self.outline)
 
     def completions(self) -> tuple[tuple[str, ...], tuple[str, ...]]:
-        return completions(self.forms)
+        return completions(self.outline)
+
+    def outline_json(self) -> str:
+        """The outline as `outline.json` keeps it, keyed by the text it is the outline of."""
+        forms = [
+            {"id": f.id, "intent": f.intent, "say": list(f.say), "does": f.does,
+             "complete": list(f.complete), "fixed": dict(f.fixed)}
+            for f in self.outline
+        ]  # fmt: skip
+        return json.dumps(
+            {"text_sha256": _digest(self.text), "things": sorted(self.things), "forms": forms},
+            indent=1,
+            ensure_ascii=False,
+        )
+
+
+OUTLINE_FILE = "outline.json"
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _shipped_outline(text: str) -> tuple[tuple[Form, ...], frozenset[str]] | None:
+    """The shipped outline, when it is the outline of `text` (else None: parse the text)."""
+    try:
+        raw = resources.files("scenechat.language").joinpath(OUTLINE_FILE).read_text("utf-8")
+        data = json.loads(raw)
+    except (OSError, ValueError):
+        return None
+    if data.get("text_sha256") != _digest(text):
+        return None
+    forms = tuple(
+        Form(
+            id=f["id"], intent=cast(Intent, f["intent"]), say=tuple(f["say"]), does=f["does"],
+            complete=tuple(f["complete"]), fixed=dict(f["fixed"]), examples=(),
+        )
+        for f in data["forms"]
+    )  # fmt: skip
+    return forms, frozenset(data["things"])
 
 
 def shipped_text() -> str:

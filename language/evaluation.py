@@ -186,7 +186,7 @@ def _fold(description: Description, settings: ReaderSettings, batch: str) -> Eva
         for form in description.forms
     )
     trained = Description(
-        text=f"{description.text}\n# without batch {batch}", forms=kept, things=description.things
+        f"{description.text}\n# without batch {batch}", forms=kept, things=description.things
     )
     reader = Reader(LanguageModel(trained, linear_weight=settings.linear_weight), settings=settings)
     lines = [

@@ -210,14 +210,13 @@ class LanguageModel:
     def templates(self) -> Templates:
         """The slot templates, loaded when made before from exactly this language."""
         with self._lock:
-            forms = self.description.forms
             saved = weights_cache.load_arrays("slot-templates", self.templates_key)
             if saved is not None:
                 try:
-                    return Templates.from_arrays(forms, saved)
+                    return Templates.from_arrays(self.description.outline, saved)
                 except (KeyError, ValueError):
                     pass  # damaged or of another language: made again
-            made = Templates(forms)
+            made = Templates(self.description.forms)
             weights_cache.save_arrays("slot-templates", self.templates_key, made.arrays())
             return made
 

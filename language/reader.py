@@ -157,7 +157,7 @@ class Reader:
             language=model.vocabulary,
             about=tuple(i for i in INTENTS if i in settings.about_learned),
             likely=likely,
-            forms=model.description.forms,
+            forms=model.description.outline,
         )
         scores = self._with_names_placed(scores, slot_readings, wording, known, things)
         ranked = self._ranked(scores, slot_readings, names=known, things=things, wording=wording)
@@ -283,7 +283,7 @@ class Reader:
     def _closest(self, scores: Scores) -> str | None:
         """The phrasing of the likeliest form, for "did you mean ...?"."""
         intent = next((i for i, _ in scores.ranked if i not in ("out_of_domain", "unknown")), None)
-        forms = self.model.description.forms
+        forms = self.model.description.outline
         form = next((f for f in forms if f.intent == intent and f.say), None)
         return form.say[0] if form else None
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from scenechat.language.description import OUTLINE_FILE, Description
 from scenechat.language.errors import LanguageSourceError
 
 SOURCES = Path(__file__).resolve().parent / "sources"
@@ -139,8 +140,9 @@ def build(*, target: Path = BUILT) -> Path:
     is installed."""
     _build_word_list()
     text = built_text()
-    tomllib.loads(text)  # what is written must read back
-    partial = target.with_suffix(".toml.partial")
-    partial.write_text(text, encoding="utf-8")
-    partial.replace(target)
+    outline = Description.parse(text).outline_json()  # what is written must read back
+    for path, content in ((target, text), (target.parent / OUTLINE_FILE, outline + "\n")):
+        partial = path.with_suffix(path.suffix + ".partial")
+        partial.write_text(content, encoding="utf-8")
+        partial.replace(path)
     return target

@@ -83,7 +83,7 @@ def save_arrays(kind: str, key: str, arrays: Mapping[str, npt.NDArray[Any]]) -> 
         folder.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
         with os.fdopen(handle, "wb") as out:
-            if folder == SHIPPED:
+            if folder == SHIPPED and kind in COMPRESSED_KINDS:
                 np.savez_compressed(out, allow_pickle=False, **arrays)
             else:
                 np.savez(out, allow_pickle=False, **arrays)
@@ -93,6 +93,10 @@ def save_arrays(kind: str, key: str, arrays: Mapping[str, npt.NDArray[Any]]) -> 
         return
 
 
+COMPRESSED_KINDS = frozenset({"slot-templates", "intent-weights"})
+"""Shipped kinds kept compressed: the templates' strings are mostly padding (47 MB raw, 1 MB
+compressed); the neighbours' vectors load faster as they are (decompressing them took a
+sixth of the first answer)."""
 KEPT_PER_KIND = 3
 """How many files of a kind stay (the newest): a new language or version makes a new file,
 and the old ones would otherwise pile up (the neighbours' vectors are about 12 MB)."""

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from scenechat.language import sources, weights_cache
-from scenechat.language.description import Description
+from scenechat.language.description import OUTLINE_FILE, Description
 from scenechat.language.errors import LanguageSourceError
 from scenechat.language.training import shipped_keys
 
@@ -18,6 +18,16 @@ def test_the_built_language_is_what_the_sources_build() -> None:
     assert sources.BUILT.read_text(encoding="utf-8") == sources.built_text(), (
         "language.toml is out of date: run `python -m scenechat.language build`"
     )
+
+
+def test_the_shipped_outline_is_that_of_the_built_language() -> None:
+    """A start reads the forms from outline.json instead of parsing every example."""
+    shipped = (sources.BUILT.parent / OUTLINE_FILE).read_text(encoding="utf-8")
+    assert shipped == Description.parse(sources.built_text()).outline_json() + "\n"
+    outlined = Description.shipped()
+    parsed = Description.parse(sources.BUILT.read_text(encoding="utf-8"))
+    assert outlined.outline == parsed.outline
+    assert outlined.things == parsed.things
 
 
 def test_the_shipped_trained_files_are_those_of_this_language() -> None:

@@ -111,4 +111,7 @@ def test_a_wheel_installs_only_the_import_name_scenechat(tmp_path: Path) -> None
     for layer in ("reasoner", "grounding", "memory", "language", "dialogue", "viz"):
         assert f"scenechat/{layer}/__init__.py" in names
     assert "scenechat/grounding/demo_tables/S1.json" in names
+    for shipped in ("language.toml", "outline.json", "reader.toml", "english_words.txt"):
+        assert f"scenechat/language/{shipped}" in names
+    assert any(n.startswith("scenechat/language/trained/intent-neighbours-") for n in names)
     assert "scenechat/py.typed" in names
