@@ -116,7 +116,8 @@ def _cut_to_things(said: str, things: frozenset[str], language: frozenset[str]) 
         return said
     last = marks[-1]
     tail = " ".join(folded[last + 1 :])
-    if not all(w in language for w in folded[last + 1 :]) or _MODIFIER_TAIL.match(tail):
+    said_after = [w for w in folded[last + 1 :] if not _MEASURE.fullmatch(w)]
+    if not all(w in language for w in said_after) or _MODIFIER_TAIL.match(tail):
         last = len(words) - 1  # "book nook", "book on the left": what is meant goes on
     first = 0
     for k in range(1, marks[0]):
@@ -135,6 +136,12 @@ _MODIFIER_TAIL = re.compile(
 )
 """What may follow the thing in an object phrase and picks it out: a side or an end ("the book
 on the left", "the cup at the back", "the second one from the right")."""
+_MEASURE = re.compile(
+    r"\d+(?:\.\d+)?|cm|m|mm|centimet(?:er|re)s?|met(?:er|re)s?|inch(?:es)?|"
+    r"one|two|three|four|five|six|seven|eight|nine|ten|fifteen|twenty|thirty|forty|fifty|"
+    r"for|to|by|um|uh"
+)
+"""A distance after the thing ("b 3 cm back", "cup twenty centimetres"): not part of it."""
 _ONE_OF = frozenset({"one", "either", "any", "neither"})
 _POINTING = frozenset({"that", "this", "other", "those", "these"})
 

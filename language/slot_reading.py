@@ -232,7 +232,10 @@ def _slots(
         if name in FREE_SLOTS:
             first = starts.index(match.start(name))
             last = first + value.count(" ")
-            cut = trimmed(wording, kept[first : last + 1], pointing=name in OBJECT_SLOTS)
+            indices = kept[first : last + 1]
+            if name in NAME_SLOTS:
+                indices = _before_a_clause(wording, indices)
+            cut = trimmed(wording, indices, pointing=name in OBJECT_SLOTS)
             if cut is None or (
                 name in NAME_SLOTS and cut.split()[0].casefold() in NEVER_FIRST_IN_A_NAME
             ):
@@ -293,10 +296,36 @@ _POINTER = re.compile(
 """An object phrase that points back at what was said before instead of naming a kind."""
 
 
+_CLAUSE_OPENERS = frozenset(
+    {"if", "before", "after", "because", "since", "when", "while", "though", "although",
+     "unless", "until"}
+)  # fmt: skip
+"""Words that open a clause after a name ("as" does not: "save this as my desk")."""
+_CLAUSE_SUBJECTS = frozenset(
+    {"i", "you", "he", "she", "it", "we", "they", "that", "this", "there", "my", "your", "the",
+     "its", "it's", "i'm", "you're", "we're", "they're", "she's", "he's"}
+)  # fmt: skip
+
+
+def _before_a_clause(wording: Wording, indices: list[int]) -> list[int]:
+    """A name's words up to a clause that follows it ("creative desk before she sees it",
+    "sewing table if it isn't too much bother"): a conjunction and then a subject."""
+    words = [wording.words[i].text for i in indices]
+    for k in range(1, len(words) - 1):
+        if words[k] in _CLAUSE_OPENERS and words[k + 1] in _CLAUSE_SUBJECTS:
+            return indices[:k]
+    return indices
+
+
+_CLAUSE_MARKS = (",", ";", ".", "?", "!")
+"""What ends a clause between two words: a name never runs on past one ("writing bureau?
+Thank you ever so much")."""
+
+
 def _first_clause(wording: Wording, indices: list[int]) -> list[int]:
-    """The words up to the first comma or semicolon typed between them."""
+    """The words up to the first mark that ends a clause typed between them."""
     for k in range(1, len(indices)):
         between = wording.typed[wording.words[indices[k - 1]].end : wording.words[indices[k]].start]
-        if "," in between or ";" in between:
+        if any(mark in between for mark in _CLAUSE_MARKS):
             return indices[:k]
     return indices
