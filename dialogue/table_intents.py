@@ -83,7 +83,10 @@ REGION_SURE = 0.5
 
 def check(ctx: Context, utterance: str, request: Request) -> Turn:
     """ "is the cup between the two books?": how far the relation holds, as yes or no; "is
-    there a book left of the cup?": whether any book does, and which one does most."""
+    there a book left of the cup?": whether any book does, and which one does most; "is book A
+    on the right?": how far it stands on that side of the table."""
+    if request.region and not request.landmark:
+        return _on_the_side(ctx, utterance, request)
     landmarks = referred_objects(ctx, utterance, "check", request.landmark or "")
     if isinstance(landmarks, Turn):
         return landmarks
@@ -99,6 +102,21 @@ def check(ctx: Context, utterance: str, request: Request) -> Turn:
     ctx.mention(object_id)
     reply = _answered(_fact(object_id, relation, landmark_ids), degree)
     return ctx.turn(utterance, "check", reply, objects=[object_id, *landmark_ids])
+
+
+def _on_the_side(ctx: Context, utterance: str, request: Request) -> Turn:
+    meant = referred_objects(ctx, utterance, "check", request.object or "")
+    if isinstance(meant, Turn):
+        return meant
+    region = request.region or "middle"
+    degrees = dict(resolve_region(ctx.world, region))
+    where = f"in the {region}" if region == "middle" else f"on the {region}"
+    said = [
+        _answered(f"{object_id} is {where} of the table", degrees.get(object_id, 0.0))
+        for object_id, _ in meant
+    ]
+    ids = [object_id for object_id, _ in meant]
+    return ctx.turn(utterance, "check", " ".join(said), objects=ids)
 
 
 _EXISTS = re.compile(r"^\W*(?:(?:so|and|ok|um)\W+)*(?:is|are) there\b", re.IGNORECASE)

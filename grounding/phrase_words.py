@@ -224,6 +224,10 @@ _HYPHENATED = (
     (re.compile(r"\b(second|next)[ -]to[ -]last\b", re.I), "second-to-last"),
     (re.compile(r"\bsecond[ -]last\b", re.I), "second-to-last"),
     (re.compile(r"\b(nearest|closest)(?: to)? (?:me|you|us|the robot)\b", re.I), r"\1"),
+    (
+        re.compile(r"\b(furthest|farthest)(?: away)?(?: from)? (?:me|you|us|the robot)\b", re.I),
+        r"\1",
+    ),
 )
 
 

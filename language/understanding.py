@@ -29,7 +29,7 @@ NEEDS: dict[Intent, tuple[frozenset[str], ...]] = {
     "locate": (frozenset({"object"}), frozenset({"relation", "landmark"})),
     "edit": (frozenset({"scene_number"}), frozenset({"object"})),
     "correct": (frozenset({"new_name"}),),
-    "check": (frozenset({"object", "relation", "landmark"}),),
+    "check": (frozenset({"object", "relation", "landmark"}), frozenset({"object", "region"})),
 }
 """The slots without which a reading of the intent is incomplete (any one set suffices)."""
 
