@@ -53,11 +53,21 @@ _DISLOCATED = re.compile(
 )
 
 
+_ASKED_AFTER = re.compile(
+    r"^\s*(?P<phrase>(?:the |this |that )?[\w' ]{1,50}?)\s+"
+    r"(?P<rest>(?:what|whats|what's|where|wheres|where's|how|which|is|can you|could you)\b.*?)"
+    r"\b(?P<pronoun>it|that one|that)\b(?P<tail>.*)$",
+    re.IGNORECASE,
+)
+"""The same said without a comma: "the right phone what is it exactly", "book D whats it
+like" (as a speech recogniser writes it)."""
+
+
 def undislocated(text: str, things: frozenset[str]) -> str:
     """ "glass C - put it next to plate A" is "put glass C next to plate A": an object phrase
     said first and then pointed back at ("the left bowl, where is it?") is put in its place,
     when it names a thing."""
-    found = _DISLOCATED.match(text)
+    found = _DISLOCATED.match(text) or _ASKED_AFTER.match(text)
     if found is None:
         return text
     phrase = found["phrase"].strip()
