@@ -15,7 +15,6 @@ batch is one writer's voice, so this is how well the language carries over to a 
 from __future__ import annotations
 
 import json
-import os
 import tempfile
 import time
 from collections import Counter
@@ -24,6 +23,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from scenechat.language import weights_cache
 from scenechat.language.description import Description
 from scenechat.language.language_model import LanguageModel
 from scenechat.language.reader import Reader
@@ -166,17 +166,9 @@ def leave_one_batch_out(description: Description, settings: ReaderSettings) -> d
     and slots, as `evaluate_lines` scores them (the batch's own marks are the answers)."""
     batches = sorted({ex.batch for f in description.forms for ex in f.examples} - ALWAYS_TRAINED)
     figures: dict[str, Any] = {}
-    with tempfile.TemporaryDirectory() as cache:
-        before = os.environ.get("SCENECHAT_CACHE_DIR")
-        os.environ["SCENECHAT_CACHE_DIR"] = cache  # the folds' models are thrown away after
-        try:
-            for batch in batches:
-                figures[batch] = _fold(description, settings, batch).summary()
-        finally:
-            if before is None:
-                del os.environ["SCENECHAT_CACHE_DIR"]
-            else:
-                os.environ["SCENECHAT_CACHE_DIR"] = before
+    with tempfile.TemporaryDirectory() as cache, weights_cache.kept_in(cache):
+        for batch in batches:  # the folds' models are thrown away after
+            figures[batch] = _fold(description, settings, batch).summary()
     return figures
 
 

@@ -9,7 +9,6 @@ and a test fails when the shipped files are not those of the language in the rep
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 from scenechat.language import weights_cache
@@ -22,16 +21,9 @@ def train() -> list[Path]:
     folder.mkdir(exist_ok=True)
     for old in folder.glob("*.npz"):
         old.unlink()
-    before = os.environ.get("SCENECHAT_CACHE_DIR")
-    os.environ["SCENECHAT_CACHE_DIR"] = str(folder)  # where the builders below save
-    try:
+    with weights_cache.kept_in(folder):  # where the builders below save
         model = LanguageModel.shipped()
         _ = model.neighbours, model.linear, model.vocabulary, model.templates
-    finally:
-        if before is None:
-            del os.environ["SCENECHAT_CACHE_DIR"]
-        else:
-            os.environ["SCENECHAT_CACHE_DIR"] = before
     made = sorted(folder.glob("*.npz"))
     for path in made:
         path.chmod(0o644)  # package data, read by every user

@@ -15,7 +15,8 @@ from __future__ import annotations
 import hashlib
 import os
 import tempfile
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +37,21 @@ def cache_dir() -> Path:
         return Path(explicit)
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     return Path(base) / "scenechat"
+
+
+@contextmanager
+def kept_in(folder: Path | str) -> Iterator[None]:
+    """Everything built inside the block is kept in (and looked for in) `folder`: the
+    shipped folder for `train`, a throw-away one for the evaluation's folds."""
+    before = os.environ.get("SCENECHAT_CACHE_DIR")
+    os.environ["SCENECHAT_CACHE_DIR"] = str(folder)
+    try:
+        yield
+    finally:
+        if before is None:
+            del os.environ["SCENECHAT_CACHE_DIR"]
+        else:
+            os.environ["SCENECHAT_CACHE_DIR"] = before
 
 
 def key_of(parts: Iterable[str]) -> str:
