@@ -69,7 +69,9 @@ def _put(ctx: Context, utterance: str, request: Request) -> Turn:
         return ctx.turn(utterance, "edit", f"I cannot put a {type_name.lower()}: {refused}.")
     ctx.edit_frame(frame)
     ctx.mention(new)
-    where = f" {_place_words(relation)} {replies.joined(list(landmark_ids))}" if relation else ""
+    where = (
+        f" {replies.place_words(relation)} {replies.joined(list(landmark_ids))}" if relation else ""
+    )
     return _edited(
         ctx, utterance, f"I put a {type_name.lower()} ({new}){where}.", objects=landmark_ids
     )
@@ -124,7 +126,7 @@ def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
     if isinstance(targets, Turn):
         return targets
     if set(targets) & set(landmarks):
-        onto = {"above": "onto", "below": "under"}.get(relation, _place_words(relation))
+        onto = {"above": "onto", "below": "under"}.get(relation, replies.place_words(relation))
         itself = next(i for i in targets if i in landmarks)
         return ctx.turn(utterance, "edit", f"I cannot put {itself} {onto} itself.")
     frame = ctx.world.frame
@@ -135,7 +137,7 @@ def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
         return ctx.turn(utterance, "edit", f"I cannot move {object_id}: {refused}.")
     ctx.edit_frame(frame)
     ctx.mention(*targets)
-    where = f"{_place_words(relation)} {replies.joined(list(landmarks))}"
+    where = f"{replies.place_words(relation)} {replies.joined(list(landmarks))}"
     moved_ids = replies.joined(list(targets))
     return _edited(ctx, utterance, f"I moved {moved_ids} {where}.", objects=targets)
 
@@ -148,12 +150,6 @@ def _placed(frame: Frame, object_id: str, *, relation: str, landmark_ids: tuple[
     if relation == "away_from":
         return moved_away_from(frame, object_id, landmark_id=landmark_ids[0]).frame
     return placed(frame, object_id, relation=relation, landmark_ids=landmark_ids)
-
-
-def _place_words(relation: str) -> str:
-    return {"closer_to": "closer to", "away_from": "away from"}.get(
-        relation, relation.replace("_", " ")
-    )
 
 
 def _swap(ctx: Context, utterance: str, request: Request) -> Turn:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from scenechat.dialogue.replies import place_words
 from scenechat.language.request import Request
 
 
@@ -22,7 +23,7 @@ def what_it_would_do(request: Request) -> str:
 
 
 def _check(request: Request) -> str:
-    place = (request.relation or "near").replace("_", " ")
+    place = place_words(request.relation or "near")
     return f"check whether the {request.object} is {place} the {request.landmark}"
 
 
@@ -64,7 +65,7 @@ def _locate(request: Request) -> str:
         return f"tell you what is on the {request.region} of the table"
     if request.object:
         return f"find the {request.object}"
-    place = (request.relation or "near").replace("_", " ")
+    place = place_words(request.relation or "near")
     return f"tell you what is {place} the {request.landmark}"
 
 
@@ -79,9 +80,7 @@ def _edit(request: Request) -> str:
     if request.action in simple:
         return simple[request.action]
     if request.landmark:
-        place = {"closer_to": "closer to", "away_from": "away from"}.get(
-            request.relation or "near", (request.relation or "near").replace("_", " ")
-        )
+        place = place_words(request.relation or "near")
         return f"move the {request.object} {place} the {request.landmark}"
     if request.direction:
         return f"move the {request.object} {request.direction}"

@@ -93,3 +93,8 @@ OUT_OF_DOMAIN = (
     "That is not something I can do: I learn scenes on the table and recognise them. Say "
     "'this is a ...' to teach me one, or ask 'what does this look like?'; 'help' says more."
 )
+
+
+def place_words(relation: str) -> str:
+    """A place as said: "left of" for left_of, "closer to" for closer_to."""
+    return relation.replace("_", " ")

@@ -140,7 +140,7 @@ def _any_such(
 
 
 def _fact(object_id: str, relation: str, landmark_ids: list[str]) -> str:
-    place = "between" if relation == "between" else relation.replace("_", " ")
+    place = replies.place_words(relation)
     others = replies.joined(landmark_ids) if landmark_ids else "itself"
     return f"{object_id} is {place} {others}"
 

@@ -28,7 +28,8 @@ def description(world: GroundedScene) -> str:
     things = replies.cut([f"{o.id} ({typed(o)})" for o in objects], DESCRIBE_OBJECTS)
     plural = "s" if len(objects) != 1 else ""
     said = [
-        f"{r.target} is {_words(r.relation)} {r.reference} ({replies.degree_text(r.degree)})."
+        f"{r.target} is {replies.place_words(r.relation)} {r.reference} "
+        f"({replies.degree_text(r.degree)})."
         for r in world.statements(limit=DESCRIBE_RELATIONS)
     ]
     return " ".join([f"I see {len(objects)} object{plural}: {replies.joined(things)}.", *said])
@@ -56,7 +57,10 @@ def location(
     where = placement(world, object_id)
     if not where:
         return f"{named} is on the table, apart from the rest."
-    said = [f"{_words(r.relation)} {r.reference} ({replies.degree_text(r.degree)})" for r in where]
+    said = [
+        f"{replies.place_words(r.relation)} {r.reference} ({replies.degree_text(r.degree)})"
+        for r in where
+    ]
     return f"{named} is {replies.joined(replies.cut(said, limit, more='{} more relations'))}."
 
 
@@ -80,7 +84,7 @@ def related(
 ) -> str:
     """`Left of C: B at 0.50 (a book, 0.70).`, or for several landmarks (a plural) each object
     with the one it is related to: `Near the books (B and D): C at 0.80 (a cup, 1.00; near D).`"""
-    phrase = _words(relation)
+    phrase = replies.place_words(relation)
     many = len(landmarks) > 1
     place = f"{said} ({replies.joined(replies.cut([i for i, _ in landmarks], DESCRIBE_OBJECTS))})"
     place = place if many else said
@@ -107,7 +111,3 @@ def _related_text(world: GroundedScene, found: Related, landmark: str) -> str:
 
 def object_of(world: GroundedScene, object_id: str) -> PerceivedObject:
     return next(o for o in world.frame.objects if o.id == object_id)
-
-
-def _words(relation: str) -> str:
-    return relation.replace("_", " ")
