@@ -123,9 +123,6 @@ class Description:
             self._things = frozenset(str(w).casefold() for w in self._data.get("things", ()))
         return self._things
 
-    def form(self, form_id: str) -> Form | None:
-        return next((f for f in self.outline if f.id == form_id), None)
-
     def help_text(self) -> str:
         """What `help` says: each form's phrasings and what it does."""
         return help_text(self.outline)

@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 from scenechat.language.name_grounding import clean_name
 from scenechat.language.request import Intent, Request
-from scenechat.language.slot_grounding import names_a_thing
+from scenechat.language.slot_grounding import THIS_TABLE, names_a_thing
 from scenechat.language.wording import Wording
 
 MAX_UTTERANCE_CHARS = 2_000
@@ -135,14 +135,14 @@ def corrected_text(wording: Wording, *, keep: frozenset[int]) -> str | None:
 
 
 _POINTERS = frozenset({"it", "that", "this", "them", "all that"})
-_THE_WHOLE_TABLE = frozenset(
-    {"table", "current", "present", "this", "it", "here", "now", "layout", "arrangement", "setup",
-     "set", "up", "scene", "configuration", "whole", "everything", "all", "you", "see", "can",
-     "perceive", "are", "seeing", "looking", "at", "in", "front", "of", "the", "what", "for",
-     "me", "there", "is", "on", "thing", "things", "stuff", "situation", "you're", "youre",
-     "pls", "please", "currently", "right", "we", "i", "have", "got", "entire", "full", "lot"}
+_THE_WHOLE_TABLE = (THIS_TABLE - {"one", "desk"}) | frozenset(
+    {"everything", "all", "can", "perceive", "for", "me", "there", "is", "on", "things",
+     "stuff", "situation", "you're", "youre", "pls", "please", "currently", "right", "we", "i",
+     "have", "got", "entire", "full", "lot"}
 )  # fmt: skip
-"""Words that, all together, say the table itself ("the current scene", "everything you see")."""
+"""Words that, all together, say the table itself ("the current scene", "everything you see"):
+those that say the table in front of the robot when it is compared with a scene, less "one"
+("describe this one" is an object) and "desk", and the words of asking to see it all."""
 
 
 def about_what_exists(
