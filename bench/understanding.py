@@ -29,9 +29,10 @@ DEV2_SCENES = learned_names("dev2", count=12)
 """dev2.jsonl (a second development set, written apart from the first) assumes these."""
 
 
-def evaluate(lines: list[dict[str, Any]], *, names: list[str]) -> Evaluation:
+def evaluate(lines: list[dict[str, Any]], *, names: list[str]) -> tuple[Evaluation, list[float]]:
     """Every line read `TIMED_PASSES` times, each pass with a new reader of the same built
-    model (empty name index, as a new chat has); scored on the last pass."""
+    model (empty name index, as a new chat has); scored on the last pass, with each line's
+    best time, and beside it each line's time on the first pass."""
     model = default_reader().model
     model.build()
     result = Evaluation()
@@ -50,19 +51,18 @@ def evaluate(lines: list[dict[str, Any]], *, names: list[str]) -> Evaluation:
             if passed == TIMED_PASSES - 1:
                 score_line(result, line, reading, reader=reader)
     result.times_ms = best
-    result.first_ms = first  # type: ignore[attr-defined]
-    return result
+    return result, first
 
 
 def run(*, show_misses: bool = False) -> dict[str, Any]:
     """The held-out figures (and the dev sets', whose misses may be looked at)."""
     report: dict[str, Any] = {}
     for name in CORPORA:
-        evaluation = evaluate(corpus(name), names=learned_names(name))
+        evaluation, first_ms = evaluate(corpus(name), names=learned_names(name))
         report[name] = evaluation.summary()
         report[name]["p50_ms"] = percentile(evaluation.times_ms, 0.5)
         report[name]["p95_ms"] = percentile(evaluation.times_ms, 0.95)
-        report[name]["p95_first_run_ms"] = percentile(evaluation.first_ms, 0.95)  # type: ignore[attr-defined]
+        report[name]["p95_first_run_ms"] = percentile(first_ms, 0.95)
         if show_misses and name not in HELD_OUT:
             for miss in evaluation.slot_misses:
                 print("  slots:", miss)
