@@ -108,7 +108,7 @@ def record(script: Path, recording: Path) -> None:
 
 
 def last_turn(recording: Path) -> int:
-    from scenechat.viz.reading import transcript  # noqa: PLC0415 - imports rerun
+    from scenechat.viz.recording_contents import transcript  # noqa: PLC0415 - imports rerun
 
     return max(turn for turn, _, _ in transcript(recording))
 

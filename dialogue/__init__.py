@@ -7,14 +7,22 @@ The public surface: `DialogueManager` (one utterance in, one `Turn` out), `under
 
 from scenechat.dialogue.errors import DialogueError, ScriptError
 from scenechat.dialogue.manager import DialogueManager
-from scenechat.dialogue.script import ScriptResult, parse_script, play, read_script
+from scenechat.dialogue.replies import GOODBYE
+from scenechat.dialogue.script import (
+    Failure,
+    ScriptResult,
+    parse_script,
+    play,
+    read_script,
+)
 from scenechat.dialogue.turn import Match, Subsumption, Turn, TurnEvent
-from scenechat.language import understand
-from scenechat.language.request import Request
+from scenechat.language import Request, understand
 
 __all__ = [
+    "GOODBYE",
     "DialogueError",
     "DialogueManager",
+    "Failure",
     "Match",
     "Request",
     "ScriptError",

@@ -20,18 +20,23 @@ from scenechat.dialogue.questions import (
     ConfirmReading,
     ConfirmRequest,
     ConfirmWiden,
+    Perform,
+    Picked,
     Question,
+    Replay,
 )
 from scenechat.dialogue.scene_intents import forget, teach_as, widen
 from scenechat.dialogue.turn import Turn
-from scenechat.language import bare_name
-from scenechat.language.request import Request
+from scenechat.language import Request, bare_name
+
+Answer = Turn | Replay | Perform
+"""A turn, or what the manager is to do to make it (answer again, or carry out a reading)."""
 
 
 def answer_question(
     ctx: Context, utterance: str, request: Request, question: Question
-) -> Turn | None:
-    """The turn that answers `question` with `utterance`, or None: a new utterance."""
+) -> Answer | None:
+    """What answers `question` with `utterance`, or None: a new utterance."""
     if isinstance(question, Choice):
         return _chose(ctx, utterance, request, question)
     if isinstance(question, ChooseReading):
@@ -68,18 +73,18 @@ _REQUEST_WORDS = frozenset(
 """Words that make an answer a new request rather than a name."""
 
 
-def _confirmed(ctx: Context, utterance: str, question: Question, *, accept: bool) -> Turn:
+def _confirmed(ctx: Context, utterance: str, question: Question, *, accept: bool) -> Answer:
     """A yes or no to a question that asked for one."""
     if not accept:
         return _declined(ctx, utterance, question)
     if isinstance(question, ConfirmReading):
-        return replace(ctx.answer(question.utterance), user=utterance)
+        return Replay(question.utterance, said=utterance)
     if isinstance(question, ConfirmForget):
         return forget(ctx, utterance, Request("forget", name=question.name))
     if isinstance(question, ConfirmWiden):
         return widen(ctx, utterance, question)
     if isinstance(question, ConfirmRequest):
-        return ctx.perform(utterance, question.request)
+        return Perform(utterance, question.request)
     return ctx.turn(utterance, "clarify", "Tell me its name: say 'this is a ...'.")
 
 
@@ -97,23 +102,23 @@ SECOND = frozenset({"second", "2", "2nd", "latter", "the second", "the second on
 
 def _chose_reading(
     ctx: Context, utterance: str, request: Request, question: ChooseReading
-) -> Turn | None:
+) -> Answer | None:
     """ "the first", "the second", a yes (the first), a no, or words that read as one of them."""
     said = " ".join(utterance.casefold().strip(" .!?").split())
     first, second = question.readings
     if said in FIRST or request.intent == "yes":
-        return ctx.perform(utterance, first)
+        return Perform(utterance, first)
     if said in SECOND:
-        return ctx.perform(utterance, second)
+        return Perform(utterance, second)
     if request.intent == "no" or said in ("neither", "none", "neither of them"):
         return ctx.turn(utterance, "clarify", "All right.")
     matching = [r for r in question.readings if r.intent == request.intent]
     if len(matching) == 1 and request.confidence >= ctx.reader.settings.ask_below:
-        return ctx.perform(utterance, matching[0])
+        return Perform(utterance, matching[0])
     return None
 
 
-def _chose(ctx: Context, utterance: str, request: Request, choice: Choice) -> Turn | None:
+def _chose(ctx: Context, utterance: str, request: Request, choice: Choice) -> Answer | None:
     """The original utterance answered about the object picked, or None: a new utterance."""
     if request.intent == "no":
         return ctx.turn(utterance, "clarify", "All right.")
@@ -124,8 +129,4 @@ def _chose(ctx: Context, utterance: str, request: Request, choice: Choice) -> Tu
         ctx.ask(replace(choice, offered=fitting))
         reply = f"That fits {replies.joined(list(fitting))} alike: which one?"
         return ctx.turn(utterance, "clarify", reply)
-    ctx.chosen = (choice.phrase, fitting[0])
-    try:
-        return replace(ctx.answer(choice.utterance), user=utterance)
-    finally:
-        ctx.chosen = None
+    return Replay(choice.utterance, said=utterance, picked=Picked(choice.phrase, fitting[0]))

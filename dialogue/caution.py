@@ -13,7 +13,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable
 
-from scenechat.language.request import Request
+from scenechat.language import Request
 
 _SHOWN = re.compile(
     r"\b(?:scenes?|tables?|demos?|layouts?|setups?|set-ups?|arrangements?|numbers?|examples?|"

@@ -11,7 +11,7 @@ from scenechat.dialogue.explanations import explanation, what_is_missing
 from scenechat.dialogue.names import match_name
 from scenechat.dialogue.scene_intents import unknown_name_reply
 from scenechat.dialogue.turn import Subsumption, Turn
-from scenechat.language.request import Request
+from scenechat.language import Request
 from scenechat.reasoner import lacking_counts
 
 

@@ -7,7 +7,7 @@ the current scene's degrees, computed once per world and class table.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -35,19 +35,13 @@ class Context:
         *,
         world: GroundedScene,
         synonyms: Mapping[str, str],
-        answer: Callable[[str], Turn],
-        perform: Callable[[str, Request], Turn],
         reader: Reader,
     ) -> None:
-        """`answer` plays an utterance through the manager again (a confirmed reading);
-        `perform` carries out a request already read (a reading the person chose)."""
         self.memory = memory
         self.reader = reader
         """How utterances are read: its settings say how sure is sure enough."""
         self.world = world
         self.synonyms = dict(synonyms)
-        self.answer = answer
-        self.perform = perform
         self.number = 0
         self.question: Question | None = None
         """What the robot asked and waits to have answered (at most one thing)."""
@@ -60,8 +54,6 @@ class Context:
         """The last question about objects answered: what "and the other one?" asks again."""
         self.just_taught: str | None = None
         """The name the previous turn taught, while "no, call it X" can still correct it."""
-        self.chosen: tuple[str, str] | None = None
-        """(phrase, object id) while a "which one?" answer replays the original utterance."""
         self._recognised: tuple[ClassTable, GroundedScene, FloatArray] | None = None
         self._changes: list[Frame | None] = []
         """What "undo" takes back, last first: the table before an edit of it, or None for a

@@ -13,17 +13,21 @@ from scenechat.dialogue import replies
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.reference import referred_object, referred_objects
 from scenechat.dialogue.turn import Turn
-from scenechat.grounding import Frame, demo_frame
-from scenechat.grounding.composed_places import (
+from scenechat.grounding import (
+    STEP_M,
+    EditRefusedError,
+    Frame,
     added,
+    demo_frame,
+    moved,
     moved_away_from,
     moved_closer_to,
     placed,
     swapped,
+    with_object,
+    without,
 )
-from scenechat.grounding.editing import STEP_M, moved, with_object, without
-from scenechat.grounding.errors import EditRefusedError
-from scenechat.language.request import EditAction, Request
+from scenechat.language import EditAction, Request
 
 
 def edit(ctx: Context, utterance: str, request: Request) -> Turn:

@@ -32,8 +32,15 @@ from scenechat.dialogue.caution import should_ask
 from scenechat.dialogue.context import Context
 from scenechat.dialogue.correction_intents import as_correction
 from scenechat.dialogue.ellipsis import CARRIED, elided
-from scenechat.dialogue.questions import ChooseReading, ConfirmReading, ConfirmRequest
-from scenechat.dialogue.readings import what_it_would_do
+from scenechat.dialogue.paraphrase import what_it_would_do
+from scenechat.dialogue.questions import (
+    ChooseReading,
+    ConfirmReading,
+    ConfirmRequest,
+    Perform,
+    Picked,
+    Replay,
+)
 from scenechat.dialogue.turn import Turn, TurnEvent
 from scenechat.grounding import DEFAULT_SYNONYMS, Frame, GroundedScene, demo_frame, ground
 from scenechat.language import (
@@ -195,8 +202,6 @@ class DialogueManager:
             memory,
             world=world,
             synonyms=synonyms,
-            answer=self._answer,
-            perform=self._perform,
             reader=reader or default_reader(),
         )
         self.memory = memory
@@ -297,9 +302,14 @@ class DialogueManager:
                 reading = Reading(again, said=utterance)
         reading = as_correction(ctx, utterance, reading)
         request = reading.request
-        question, ctx.question = ctx.question, None
-        if question is not None:
+        question = ctx.question
+        ctx.question = question if isinstance(question, Picked) else None  # kept for its replay
+        if question is not None and not isinstance(question, Picked):
             answered = answer_question(ctx, utterance, request, question)
+            if isinstance(answered, Replay):
+                return self._replayed(answered)
+            if isinstance(answered, Perform):
+                return self._perform(answered.said, answered.request)
             if answered is not None:
                 return answered
         if (asked := _unclear(ctx, utterance, reading)) is not None:
@@ -311,6 +321,16 @@ class DialogueManager:
             reply = f"(I took that as \u201c{request.corrected}\u201d.) {turn.reply}"
             turn = replace(turn, reply=reply)
         return turn
+
+    def _replayed(self, replay: Replay) -> Turn:
+        """An earlier utterance answered again, with the object picked for it (if any) as the
+        pending question while it is."""
+        self.context.question = replay.picked
+        try:
+            return replace(self._answer(replay.utterance), user=replay.said)
+        finally:
+            if isinstance(self.context.question, Picked):
+                self.context.question = None
 
     def _perform(self, utterance: str, request: Request) -> Turn:
         """A reading the person chose or confirmed, carried out as read."""

@@ -1,4 +1,4 @@
-"""Matching the scene names a person says against the ones the robot knows (rapidfuzz).
+"""Matching the scene names a person says against the ones the robot knows (by resemblance).
 
 "the reading dsk" is the reading desk when nothing else comes close; when two known names come
 close, the robot asks rather than guesses; a name unlike every known one is unknown.
@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+
+from scenechat.grounding import resemblance
 
 SURE_SCORE = 88.0
 """A fuzzy match at least this good (0-100) is taken..."""
@@ -32,10 +34,7 @@ def match_name(said: str, known: Sequence[str]) -> NameMatch:
             return NameMatch(name)
     if not known or not said.strip():
         return NameMatch(None)
-    from rapidfuzz import fuzz, process  # noqa: PLC0415 - loaded on the first fuzzy match
-
-    scored = process.extract(said, known, scorer=fuzz.WRatio, processor=str.casefold, limit=3)
-    close = [(name, score) for name, score, _ in scored if score >= CANDIDATE_SCORE]
+    close = resemblance(said, known, least=CANDIDATE_SCORE, limit=3)
     if not close:
         return NameMatch(None)
     best, score = close[0]

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from scenechat.dialogue.choice import Choice
-from scenechat.language.request import Request
+from scenechat.language import Request
 from scenechat.reasoner import SceneIndividual
 
 
@@ -58,8 +58,37 @@ class ChooseReading:
     readings: tuple[Request, Request]
 
 
+@dataclass(frozen=True, slots=True)
+class Picked:
+    """ "Which one?" answered: while the utterance that asked it is answered again, `phrase`
+    refers to `object_id`, whatever else it fits."""
+
+    phrase: str
+    object_id: str
+
+
 Question = (
     ConfirmReading | ConfirmWiden | ConfirmForget | AskName | Choice | ConfirmRequest
-    | ChooseReading
+    | ChooseReading | Picked
 )  # fmt: skip
-"""Everything the robot may be waiting on; `Choice` is "which one do you mean?"."""
+"""Everything the robot may be waiting on; `Choice` is "which one do you mean?", `Picked` its
+answer while the question's utterance is answered again."""
+
+
+@dataclass(frozen=True, slots=True)
+class Replay:
+    """An answer that says to answer an earlier utterance again, as if said now: a confirmed
+    reading, or the utterance that asked "which one?" with the object `picked`."""
+
+    utterance: str
+    said: str
+    """What the person said now (the turn's `user`)."""
+    picked: Picked | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Perform:
+    """An answer that says to carry out a reading the person chose or confirmed, as read."""
+
+    said: str
+    request: Request

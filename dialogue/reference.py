@@ -18,7 +18,7 @@ from dataclasses import replace
 from scenechat.dialogue import replies
 from scenechat.dialogue.choice import Choice
 from scenechat.dialogue.context import Context
-from scenechat.dialogue.questions import ConfirmReading
+from scenechat.dialogue.questions import ConfirmReading, Picked
 from scenechat.dialogue.turn import Turn
 from scenechat.grounding import ObjectPhrase, Resolution, parse_object_phrase, resolve_phrase
 
@@ -102,8 +102,9 @@ def referred_object(
     fits it less is asked about ("Do you mean D (0.35)?")."""
     if found is None:
         found = resolution(ctx, phrase, excluding=excluding)
-    if ctx.chosen is not None and ctx.chosen[0] == phrase:
-        chosen = [c for c in found.candidates if c[0] == ctx.chosen[1]]
+    picked = ctx.question if isinstance(ctx.question, Picked) else None
+    if picked is not None and picked.phrase == phrase:
+        chosen = [c for c in found.candidates if c[0] == picked.object_id]
         if chosen:
             ctx.mention(chosen[0][0])
             return chosen[0]

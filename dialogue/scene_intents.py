@@ -12,7 +12,7 @@ from scenechat.dialogue.context import Context
 from scenechat.dialogue.names import match_name
 from scenechat.dialogue.questions import AskName, ConfirmForget, ConfirmWiden
 from scenechat.dialogue.turn import Edges, Match, Turn
-from scenechat.language.request import Request
+from scenechat.language import Request
 from scenechat.memory import UnknownSceneError, checked_name
 from scenechat.reasoner import GeneralisationError
 

@@ -17,8 +17,14 @@ from pathlib import Path
 from scenechat.dialogue.errors import ScriptError
 from scenechat.dialogue.manager import DialogueManager
 from scenechat.dialogue.turn import Turn
-from scenechat.grounding import Frame, GroundingError, load_frame, parse_frame_text
-from scenechat.grounding.bag_source import bag_frame, is_bag
+from scenechat.grounding import (
+    Frame,
+    GroundingError,
+    bag_frame,
+    is_bag,
+    load_frame,
+    parse_frame_text,
+)
 
 MAX_SCRIPT_BYTES = 10_000_000
 

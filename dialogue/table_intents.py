@@ -15,7 +15,7 @@ from scenechat.dialogue.context import Context
 from scenechat.dialogue.reference import referred_object, referred_objects, resolution
 from scenechat.dialogue.turn import Turn
 from scenechat.grounding import relation_holds, resolve_region
-from scenechat.language.request import Request
+from scenechat.language import Request
 
 
 def describe(ctx: Context, utterance: str, request: Request) -> Turn:

@@ -293,12 +293,6 @@ def is_plural_word(head: str | None) -> bool:
 
 
 # -- spoken places -------------------------------------------------------------------------
-def relation_named(words: str) -> str:
-    """The relation word for a spoken place ("to the left of" -> left_of, "on top of" and
-    "onto" -> above); near for words that name none."""
-    return dict(RELATION_PHRASES).get(" ".join(words.casefold().split()), "near")
-
-
 def split_relation(phrase: str) -> tuple[str, str, str] | None:
     """("book", "left_of", "the cup") from "the book left of the cup", or None."""
     text = LEADING_ARTICLE.sub("", phrase.strip())

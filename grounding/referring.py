@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from scenechat.grounding.name_matching import resemblance, within_edits
 from scenechat.grounding.object_degrees import (
     BETWEEN,
     Related,
@@ -46,7 +47,6 @@ from scenechat.grounding.object_phrase import ObjectPhrase, parse_object_phrase
 from scenechat.grounding.phrase_words import (
     LEADING_ARTICLE,
     RELATION_PHRASES,
-    relation_named,
     split_relation,
 )
 from scenechat.grounding.scene import GroundedScene
@@ -66,7 +66,6 @@ __all__ = [
     "related_to",
     "relation_degrees",
     "relation_holds",
-    "relation_named",
     "resolve",
     "resolve_phrase",
     "resolve_region",
@@ -91,7 +90,7 @@ PLURAL_CUT = 0.5
 SUGGEST_MAX_EDITS = 1
 """A word one edit (a transposition included: "cpu") from a type name gets a "did you mean"."""
 SUGGEST_MIN_SCORE = 70
-"""Or one that rapidfuzz's WRatio scores at least this against it ("notebok")."""
+"""Or one it resembles at least this much (`name_matching.resemblance`: "notebok")."""
 
 Mention = str | tuple[str, ...]
 """An earlier mention: one id, or the ids of a plural ("the books" -> ("B", "D"))."""
@@ -353,23 +352,12 @@ def _type_of(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]
 
 
 def _suggestion(word: str, type_names: tuple[str, ...], synonyms: Mapping[str, str]) -> str | None:
-    from rapidfuzz import fuzz, process  # noqa: PLC0415 - only for words it does not know
-    from rapidfuzz.distance import OSA  # noqa: PLC0415
-
     choices = [*type_names, *(s for s, t in synonyms.items() if t in type_names)]
-    close = None
-    if len(word) >= 3:
-        close = process.extractOne(
-            word,
-            choices,
-            scorer=OSA.distance,
-            processor=str.casefold,
-            score_cutoff=SUGGEST_MAX_EDITS,
-        )
-    similar = close or process.extractOne(
-        word, choices, scorer=fuzz.WRatio, processor=str.casefold, score_cutoff=SUGGEST_MIN_SCORE
+    close = (
+        within_edits(word, choices, most_edits=SUGGEST_MAX_EDITS, limit=1) if len(word) >= 3 else []
     )
-    if similar is None:
+    similar = close or resemblance(word, choices, least=SUGGEST_MIN_SCORE, limit=1)
+    if not similar:
         return None
-    choice = similar[0]
+    choice = similar[0][0]
     return synonyms.get(choice, choice)

@@ -31,7 +31,7 @@ FREE_SLOTS = frozenset({"name", "other", "new_name", "object", "landmark"})
 @dataclass(frozen=True, slots=True)
 class Example:
     """One example utterance: its text, its slots as (slot, value) in order, and the text as
-    marked in language.toml (what slot_reading makes its template from)."""
+    marked in language.toml (what slot_templates makes its template from)."""
 
     text: str
     slots: tuple[tuple[str, str], ...]

@@ -3,7 +3,7 @@ be used as they are."""
 
 from __future__ import annotations
 
-from scenechat.reasoner.errors import ScenechatError
+from scenechat.reasoner import ScenechatError
 
 
 class LanguageError(ScenechatError):

@@ -20,10 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
-from scenechat.grounding.referring import RELATION_PHRASES
+from scenechat.grounding import RELATION_PHRASES
 from scenechat.language import (
     intent_model,
     linear_model,
+    slot_spans,
     slot_templates,
     slot_values,
     weights_cache,
@@ -31,16 +32,12 @@ from scenechat.language import (
 )
 from scenechat.language.description import Description
 from scenechat.language.intent_model import IntentModel, Scores
-from scenechat.language.reading_model import (
-    SCENE,
-    THING,
-    slip_of_a_commoner,
-    slips_of,
-    training_texts,
-)
 from scenechat.language.request import Intent
-from scenechat.language.slot_templates import ARTICLES, Templates
+from scenechat.language.slips import slip_of_a_commoner, slips_of
+from scenechat.language.slot_spans import ARTICLES
+from scenechat.language.slot_templates import Templates
 from scenechat.language.slot_values import DIRECTIONS, NUMBERS
+from scenechat.language.stand_ins import SCENE, THING, training_texts
 from scenechat.language.wording import words_of
 
 
@@ -164,8 +161,8 @@ class LanguageModel:
         settings that turn it into vectors (a changed line in either builds them again)."""
         modules = (intent_model, sys.modules[Description.__module__], wording)
         sources = [_digest(Path(module.__file__ or "")) for module in modules]
-        reading = sys.modules[training_texts.__module__]
-        sources.append(_digest(Path(reading.__file__ or "")))
+        for made_by in (training_texts, slips_of):  # the stand-ins, and the slips of words
+            sources.append(_digest(Path(sys.modules[made_by.__module__].__file__ or "")))
         settings = [intent_model.CHAR_GRAMS, intent_model.COMMON_SHARE, intent_model.WORD_WEIGHT,
                     intent_model.NEIGHBOUR_SHARE]  # fmt: skip
         return weights_cache.key_of([self.description.text, *sources, repr(settings)])
@@ -222,7 +219,7 @@ class LanguageModel:
 
     @cached_property
     def templates_key(self) -> str:
-        modules = (slot_templates, slot_values)
+        modules = (slot_templates, slot_values, slot_spans)
         sources = [_digest(Path(module.__file__ or "")) for module in modules]
         return weights_cache.key_of([self.neighbours_key, *sources])
 

@@ -9,9 +9,9 @@ together: this one ranks, the neighbours say how much evidence there is.
 
 Trained one-against-the-rest with the squared hinge loss by dual coordinate descent (Hsieh et
 al., ICML 2008, the method of LIBLINEAR), on the same TF-IDF vectors as the neighbours. Pure
-numpy; a few seconds, so the weights are kept next to language.toml (`intent_weights.npz`,
-written by `python -m scenechat.dialogue.training`) with the hash of the language they were
-trained on, and trained again in the background when that hash does not match.
+numpy; a few seconds, so the weights ship in `language/trained/` (written by
+`python -m scenechat.language train`, named by the hash of the sources they were trained on);
+a changed language trains them again once, into the user's cache.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from typing import TypeGuard
 import numpy as np
 import numpy.typing as npt
 
-from scenechat.language.intent_model import IntentModel, Scores
+from scenechat.language.intent_model import IntentModel
 from scenechat.language.request import Intent
 
 COST = 1.0
@@ -74,11 +74,6 @@ class LinearIntentModel:
         """One intent's decision value."""
         k = self.intents.index(intent)
         return float(values @ self.weights[columns, k] + self.bias[k])
-
-    def scores(self, columns: IntArray, values: FloatArray) -> Scores:
-        decided = self.decision(columns, values)
-        order = np.argsort(-decided, kind="stable")
-        return Scores(tuple((self.intents[k], float(decided[k])) for k in order))
 
 
 def fits(

@@ -11,7 +11,7 @@ Three steps, each over one built language (`LanguageModel`):
    object) look like what they are;
 3. the slots: the best template of each likely intent, a matching template also counting for
    its intent; what the slots name is resolved against the learned scenes and the things a
-   table holds (name_grounding.py, slot_grounding.py).
+   table holds (slot_grounding.py).
 A long message is read clause by clause too, and an object said first and pointed back at
 ("glass C - put it next to the plate") is put in its place. The result carries a confidence;
 the dialogue asks instead of acting below the settings' `ask_below`.
@@ -34,11 +34,12 @@ from scenechat.grounding import parse_object_phrase
 from scenechat.language.english import english_words
 from scenechat.language.intent_model import Scores
 from scenechat.language.language_model import LanguageModel
-from scenechat.language.reading_model import THING, Names, delexicalised
+from scenechat.language.name_index import Names
 from scenechat.language.request import INTENTS, Intent, Request
 from scenechat.language.settings import ReaderSettings
 from scenechat.language.slot_grounding import grounded, names_a_thing
-from scenechat.language.slot_reading import SlotReading, read_slots
+from scenechat.language.slot_templates import TemplateMatch, match_templates
+from scenechat.language.stand_ins import THING, delexicalised
 from scenechat.language.understanding import (
     ABOUT_OBJECTS,
     NAMING,
@@ -149,7 +150,7 @@ class Reader:
             return Reading(Request("unknown"))
         scores = model.intent_scores(plain)
         likely = [intent for intent, _ in scores.ranked[:LIKELY]]
-        slot_readings = grounded(
+        matches = grounded(
             self._slots(wording, likely),
             wording,
             known,
@@ -159,10 +160,10 @@ class Reader:
             likely=likely,
             forms=model.description.outline,
         )
-        scores = self._with_names_placed(scores, slot_readings, wording, known, things)
-        ranked = self._ranked(scores, slot_readings, names=known, things=things, wording=wording)
-        best = self._request(ranked[0], slot_readings, wording)
-        if not slot_readings and (short := self._short_of(wording, likely[:1])) is not None:
+        scores = self._with_names_placed(scores, matches, wording, known, things)
+        ranked = self._ranked(scores, matches, names=known, things=things, wording=wording)
+        best = self._request(ranked[0], matches, wording)
+        if not matches and (short := self._short_of(wording, likely[:1])) is not None:
             return Reading(Request(short, confidence=settings.ask_below, corrected=best.corrected))
         if scores.best[1] < settings.unknown_below or best.confidence < settings.nothing_below:
             closest = self._closest(scores)
@@ -170,7 +171,7 @@ class Reader:
         best = about_what_exists(
             best, names=known.folded, things=things, confirm_below=settings.confirm_below
         )
-        second = self._request(ranked[1], slot_readings, wording) if len(ranked) > 1 else None
+        second = self._request(ranked[1], matches, wording) if len(ranked) > 1 else None
         if second is not None and (
             second.intent in ("unknown", "out_of_domain") or not complete(second)
         ):
@@ -179,9 +180,9 @@ class Reader:
             best, second = second, None  # "this is a cup beside the books": one that can be done
         return Reading(best, second)
 
-    def _slots(self, wording: Wording, intents: Sequence[str]) -> dict[str, SlotReading]:
+    def _slots(self, wording: Wording, intents: Sequence[str]) -> dict[str, TemplateMatch]:
         model = self.model
-        return read_slots(
+        return match_templates(
             wording,
             intents,
             language=model.vocabulary,
@@ -192,7 +193,7 @@ class Reader:
     def _with_names_placed(
         self,
         scores: Scores,
-        slot_readings: dict[str, SlotReading],
+        matches: dict[str, TemplateMatch],
         wording: Wording,
         known: Names,
         things: frozenset[str],
@@ -200,14 +201,14 @@ class Reader:
         """Each naming intent scored again with the name its template found as a stand-in
         word: a new name ("this is a long shelf") is compared as the examples' names are."""
         rescored = dict(scores.ranked)
-        for intent, reading in slot_readings.items():
+        for intent, reading in matches.items():
             if intent in NAMING and reading.slot_words:
                 text = delexicalised(wording, known, things, names_at=reading.slot_words)
                 placed = self.model.intent_score(text, reading.form.intent)
                 rescored[reading.form.intent] = max(rescored[reading.form.intent], placed)
         return Scores(tuple(sorted(rescored.items(), key=lambda item: -item[1])))
 
-    def _names_known(self, reading: SlotReading, known: Names) -> bool:
+    def _names_known(self, reading: TemplateMatch, known: Names) -> bool:
         said = [str(reading.slots[s]).casefold() for s in ("name", "other") if s in reading.slots]
         score = self.settings.known_name_score
         return all(s in known.folded or known.spelt_close(s, score=score) for s in said)
@@ -215,7 +216,7 @@ class Reader:
     def _ranked(
         self,
         scores: Scores,
-        slot_readings: dict[str, SlotReading],
+        matches: dict[str, TemplateMatch],
         *,
         names: Names,
         things: frozenset[str],
@@ -231,7 +232,7 @@ class Reader:
         about = settings.about_learned
         combined = []
         for intent, score in scores.ranked:
-            reading = slot_readings.get(intent)
+            reading = matches.get(intent)
             bonus = 0.0
             if reading is not None:
                 bonus = settings.template_bonus * min(1.0, max(0.0, reading.fit + 1) / 3)
@@ -255,10 +256,10 @@ class Reader:
         return [(i, sure * w / total) for (i, _), w in zip(combined, weights, strict=True)]
 
     def _request(
-        self, ranked: tuple[Intent, float], slot_readings: dict[str, SlotReading], wording: Wording
+        self, ranked: tuple[Intent, float], matches: dict[str, TemplateMatch], wording: Wording
     ) -> Request:
         intent, confidence = ranked
-        reading = slot_readings.get(intent)
+        reading = matches.get(intent)
         slots = dict(reading.slots) if reading else {}
         has_all = intent not in NEEDS or any(need <= slots.keys() for need in NEEDS[intent])
         if not has_all and self._stopped_short(wording, intent):
@@ -292,7 +293,7 @@ THING_SETS_KEPT = 16
 """How many tables' sets of object words are kept (a live table changes its objects)."""
 
 
-def _things_named(reading: SlotReading, things: frozenset[str]) -> bool:
+def _things_named(reading: TemplateMatch, things: frozenset[str]) -> bool:
     said = [str(reading.slots[s]) for s in ("object", "landmark") if s in reading.slots]
     if not said or reading.slots.get("action") == "put":  # a new object may be anything
         return True
@@ -317,7 +318,7 @@ def _points_back(reading: Reading) -> bool:
     return said in _POINTERS
 
 
-def _points_at_a_scene(reading: SlotReading, names: Names, wording: Wording) -> bool:
+def _points_at_a_scene(reading: TemplateMatch, names: Names, wording: Wording) -> bool:
     """An object phrase about a learned scene rather than a thing: one that only points back
     ("it") in an utterance that says a scene's name ("the tea corner was a mistake, get rid
     of it"), or one that holds a scene's name ("a photo of grandma's kitchen")."""

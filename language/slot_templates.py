@@ -3,8 +3,10 @@
 "forget the [cafe](name)" becomes the template `forget (the) {name}`: articles optional,
 anything before it allowed ("ok robot, could you forget the cafe"). A template keeps its
 expression's source and compiles it the first time an utterance has all its own words; the
-warm-up thread compiles the rest (`Templates.compile_all`). Reading an utterance with them is
-slot_reading.py.
+warm-up thread compiles the rest (`Templates.compile_all`). `match_templates` matches them
+against an utterance: the template that matches with the most of its own words wins; its free
+slots (names, object phrases) are cut from the typed text as slot_spans.py says, the others
+(places, directions, numbers) are read as their vocabulary's values.
 """
 
 from __future__ import annotations
@@ -20,14 +22,17 @@ import numpy as np
 import numpy.typing as npt
 
 from scenechat.language.description import FREE_SLOTS, Form
-from scenechat.language.slot_values import SLOT_PATTERNS
-from scenechat.language.wording import words_of
+from scenechat.language.slot_spans import (
+    ARTICLES,
+    DEMONSTRATIVES,
+    NEVER_FIRST_IN_A_NAME,
+    PHRASE_WORDS,
+    before_a_clause,
+    trimmed,
+)
+from scenechat.language.slot_values import SLOT_PATTERNS, word_slot
+from scenechat.language.wording import Wording, words_of
 
-ARTICLES = frozenset({"a", "an", "the", "my", "our", "your"})
-"""Words a template takes any of in their place ("this is a desk", "this is the desk")."""
-DEMONSTRATIVES = frozenset({"this", "that", "these", "those"})
-"""Never the first word of a name or object phrase, but words of their own in a template:
-"this is a desk" is not "is a desk"."""
 TAIL = "tail"
 TAIL_INTENTS = frozenset({"edit"})
 MAX_TAIL_WORDS = 3
@@ -206,3 +211,142 @@ def _by_intent(templates: Sequence[Template]) -> dict[str, IntentTemplates]:
     for made in sorted(templates, key=lambda t: -t.literal_words):
         by_intent.setdefault(made.form.intent, []).append(made)
     return {intent: _indexed(made) for intent, made in by_intent.items()}
+
+
+OBJECT_SLOTS = frozenset({"object", "landmark"})
+TAIL_COST = 0.5
+"""An edit may end in a few words its template does not have ("move C right again", "shift
+C2 back a little bit"); each costs the template this much of its fit."""
+LEAST_FIT = -1.5
+"""A template reading whose free slots swallowed this many more words of the language than
+the template has of its own ("how similar is this to" read as a scene "similar is this
+to") is no reading."""
+SWALLOWED_COST = 0.75
+"""What a word of the language inside a name or object phrase costs a template's fit."""
+NAME_SLOTS = frozenset({"name", "other", "new_name"})
+
+
+@dataclass(frozen=True, slots=True)
+class TemplateMatch:
+    """What a template matched: the form, its slots, and how much of the utterance it explained."""
+
+    form: Form
+    slots: Mapping[str, Any]
+    literal_words: int
+    fit: float
+    """Its own words, less the language's words its free slots swallowed: the best fit wins."""
+    slot_words: frozenset[int] = frozenset()
+    """The utterance's words (by index) inside names and object phrases: never corrected."""
+
+
+def match_templates(
+    wording: Wording,
+    intents: Sequence[str],
+    *,
+    language: frozenset[str],
+    templates: Templates,
+    things: frozenset[str],
+) -> dict[str, TemplateMatch]:
+    """For each of `intents`, the best template reading of the utterance (if any matched):
+    the one with most of its own words, less the `language` words its free slots took."""
+    kept = [i for i, w in enumerate(wording.words) if w.text != "please"]
+    text = " ".join(wording.words[i].text for i in kept) + " "
+    starts = _word_starts(text)
+    present = frozenset(text.split())
+    best: dict[str, TemplateMatch] = {}
+    for intent in intents:
+        known = templates.get(intent)
+        reading = _best_match(
+            wording,
+            known.candidates(present) if known is not None else [],
+            text,
+            starts,
+            kept,
+            present=present,
+            language=language,
+            templates=templates,
+            objects=things,
+        )
+        if reading is not None:
+            best[intent] = reading
+    return best
+
+
+def _best_match(
+    wording: Wording,
+    candidates: Sequence[Template],
+    text: str,
+    starts: list[int],
+    kept: list[int],
+    *,
+    present: frozenset[str],
+    language: frozenset[str],
+    templates: Templates,
+    objects: frozenset[str],
+) -> TemplateMatch | None:
+    best: TemplateMatch | None = None
+    for template in candidates:
+        if best is not None and best.fit >= template.literal_words:
+            break  # most specific first: no later template can fit better
+        if not template.needs <= present:
+            continue
+        match = templates.pattern(template).fullmatch(text)
+        if match is None:
+            continue
+        slots = _slots(wording, match, starts, kept)
+        if slots is None:
+            continue
+        inside = frozenset(
+            kept[k]
+            for name, value in match.groupdict().items()
+            if value is not None and name in FREE_SLOTS
+            for k in range(starts.index(match.start(name)), starts.index(match.start(name))
+                           + value.count(" ") + 1)
+        )  # fmt: skip
+        groups = match.groupdict()
+        swallowed = sum(
+            word in language
+            and word not in ARTICLES
+            and not (name in OBJECT_SLOTS and (word in objects or word in PHRASE_WORDS))
+            for name in FREE_SLOTS & slots.keys()
+            for word in str(slots[name]).casefold().split()
+        )  # what the slot kept, not what its clause's comma cut off; an object word in an
+        # object phrase is where it belongs
+        fit = template.literal_words - SWALLOWED_COST * swallowed
+        fit -= TAIL_COST * len((groups.get(TAIL) or "").split())
+        if fit < LEAST_FIT:
+            continue
+        if best is None or fit > best.fit:
+            fixed = template.form.fixed
+            best = TemplateMatch(
+                template.form, {**fixed, **slots}, template.literal_words, fit, inside
+            )
+    return best
+
+
+def _word_starts(text: str) -> list[int]:
+    return [m.start() for m in re.finditer(r"\S+", text)]
+
+
+def _slots(
+    wording: Wording, match: re.Match[str], starts: list[int], kept: list[int]
+) -> dict[str, Any] | None:
+    slots: dict[str, Any] = {}
+    for name, value in match.groupdict().items():
+        if value is None or name == TAIL:
+            continue
+        if name in FREE_SLOTS:
+            first = starts.index(match.start(name))
+            last = first + value.count(" ")
+            indices = kept[first : last + 1]
+            if name in NAME_SLOTS:
+                indices = before_a_clause(wording, indices)
+            cut = trimmed(wording, indices, pointing=name in OBJECT_SLOTS)
+            if cut is None or (
+                name in NAME_SLOTS and cut.split()[0].casefold() in NEVER_FIRST_IN_A_NAME
+            ):
+                return None
+            slots[name] = cut
+        else:
+            slots.update(word_slot(name, value))
+    return slots

@@ -10,7 +10,7 @@ import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from scenechat.grounding.referring import RELATION_PHRASES
+from scenechat.grounding import RELATION_PHRASES
 
 DIRECTIONS: Mapping[str, str] = {
     "left": "left",

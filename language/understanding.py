@@ -12,9 +12,8 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
-from scenechat.language.name_grounding import clean_name
 from scenechat.language.request import Intent, Request
-from scenechat.language.slot_grounding import THIS_TABLE, names_a_thing
+from scenechat.language.slot_grounding import THIS_TABLE, clean_name, names_a_thing
 from scenechat.language.wording import Wording
 
 MAX_UTTERANCE_CHARS = 2_000

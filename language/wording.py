@@ -13,6 +13,8 @@ import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
+from scenechat.grounding import spelling_similarity
+
 _TOKEN = re.compile(r"\d+(?:\.\d+)?(?=[^\W\d_])|[^\W_]+(?:['\u2019.-][^\W_]+)*", re.UNICODE)
 """Words, with a number written against its unit ("10cm") taken as two words."""
 
@@ -145,10 +147,6 @@ class Wording:
         """The typed text of plain words first..last (inclusive), as the person typed it."""
         return self.typed[self.words[first].start : self.words[last].end]
 
-    def corrections(self) -> tuple[tuple[str, str], ...]:
-        """(typed, read as) for every word whose typo was fixed."""
-        return tuple((w.typed, w.text) for w in self.words if w.corrected)
-
 
 HEARD_AS: Mapping[str, tuple[str, frozenset[str]]] = {
     "seen": ("scene", frozenset({"this", "that", "the", "a", "my", "our", "your", "which",
@@ -241,15 +239,9 @@ def _fixed(word: str, language: tuple[str, ...]) -> str:
     """`word`, or the word of the language it is a typo of."""
     if len(word) < 3 or word.isdigit() or not word.isalpha():
         return word
-    from rapidfuzz import process  # noqa: PLC0415 - loaded with the first unknown word
-    from rapidfuzz.distance import OSA  # noqa: PLC0415
-
     cutoff = TYPO_SCORE if len(word) > SHORT_WORD else SHORT_TYPO_SCORE
-    found = process.extract(
-        word, language, scorer=OSA.normalized_similarity, score_cutoff=cutoff,
-        limit=None,
-    )  # fmt: skip
-    fits = [(score, str(candidate)) for candidate, score, _ in found if _typo_of(word, candidate)]
+    found = spelling_similarity(word, language, least=cutoff)
+    fits = [(score, candidate) for candidate, score in found if _typo_of(word, candidate)]
     fits.sort(key=lambda fit: (-fit[0], not _reordered(word, fit[1]), fit[1]))
     return fits[0][1] if fits else word
 

@@ -7,8 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TextIO
 
-from scenechat.dialogue import DialogueManager, Turn
-from scenechat.dialogue.replies import GOODBYE
+from scenechat.dialogue import GOODBYE, DialogueManager, Turn
 
 PROMPT = "you> "
 

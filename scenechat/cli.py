@@ -23,8 +23,7 @@ from scenechat import paths
 from scenechat.chat import chat
 from scenechat.dialogue import ScriptResult, Turn, play
 from scenechat.errors import UsageError
-from scenechat.grounding.ros_messages import require_ros
-from scenechat.grounding.zenoh_source import DEFAULT_ENDPOINT, domain_id_from_env
+from scenechat.grounding import DEFAULT_ENDPOINT, domain_id_from_env, require_ros
 from scenechat.memory import IN_MEMORY, SceneMemory, write_knowledge_base
 from scenechat.reasoner import ScenechatError
 from scenechat.session import LiveOptions, Percepts, Session
@@ -126,7 +125,7 @@ def _percepts(options: argparse.Namespace) -> Percepts:
 
 
 def _review(options: argparse.Namespace) -> int:
-    from scenechat.viz.review import review  # noqa: PLC0415 - only this command reads recordings
+    from scenechat.viz import review  # noqa: PLC0415 - only this command reads recordings
 
     return review(Path(options.recording), web=options.web, port=options.port)
 

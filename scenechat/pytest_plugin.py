@@ -15,10 +15,8 @@ from typing import Any
 
 import pytest
 
-from scenechat.dialogue.manager import DialogueManager
-from scenechat.dialogue.script import Failure, play
-from scenechat.memory.memory_file import IN_MEMORY
-from scenechat.memory.scene_memory import SceneMemory
+from scenechat.dialogue import DialogueManager, Failure, play
+from scenechat.memory import IN_MEMORY, SceneMemory
 
 SUFFIX = ".dialogue"
 

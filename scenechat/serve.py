@@ -30,11 +30,15 @@ from collections.abc import Callable
 from types import FrameType
 from typing import Any
 
-from scenechat.dialogue import Turn
-from scenechat.dialogue.manager import DialogueManager
-from scenechat.grounding import ros_messages
-from scenechat.grounding.errors import FrameError
-from scenechat.grounding.zenoh_source import bridge_key, open_session, rmw_zenoh_key, topic_path
+from scenechat.dialogue import DialogueManager, Turn
+from scenechat.grounding import (
+    FrameError,
+    bridge_key,
+    open_session,
+    rmw_zenoh_key,
+    ros_messages,
+    topic_path,
+)
 
 UTTERANCE_TOPIC = "/scenechat/utterance"
 REPLY_TOPIC = "/scenechat/reply"

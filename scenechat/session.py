@@ -19,22 +19,21 @@ from scenechat.dialogue import DialogueManager
 from scenechat.errors import UsageError
 from scenechat.grounding import (
     DEFAULT_DEMO_SCENE,
+    DEFAULT_ENDPOINT,
     DEFAULT_SYNONYMS,
+    BagReplay,
     Frame,
     FrameStream,
-    demo_frame,
-    load_frame,
-)
-from scenechat.grounding.bag_source import BagReplay, is_bag
-from scenechat.grounding.errors import NoPerceptsYetError
-from scenechat.grounding.zenoh_source import (
-    DEFAULT_ENDPOINT,
+    NoPerceptsYetError,
     ZenohFrameSource,
+    demo_frame,
     domain_id_from_env,
+    is_bag,
+    load_frame,
 )
 from scenechat.language import default_reader
 from scenechat.memory import SceneMemory
-from scenechat.viz.recorder import Recorder, open_recorder
+from scenechat.viz import Recorder, open_recorder
 
 
 class Session:

@@ -6,7 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from scenechat.viz.reading import transcript
+from scenechat.viz.recording_contents import transcript
 from tests.helpers import EXAMPLES
 
 

@@ -5,12 +5,14 @@ from __future__ import annotations
 import json
 from collections.abc import Callable
 from pathlib import Path
+from typing import get_args
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from scenechat.dialogue import DialogueManager, ScriptError, parse_script, play, understand
 from scenechat.grounding import FrameError, demo_frame, parse_frame, parse_frame_text
+from scenechat.language import Intent
 from scenechat.memory import IN_MEMORY, SceneMemory
 
 WORDS = st.sampled_from(
@@ -70,9 +72,16 @@ frame_like = st.fixed_dictionaries(
 )
 
 
+INTENTS = frozenset(get_args(Intent))
+
+
 @given(utterances)
-def test_understanding_never_fails(text: str) -> None:
-    assert understand(text).intent
+def test_any_text_is_read_as_one_of_the_intents_with_a_confidence(text: str) -> None:
+    """Whatever is typed, the reader says which request it is (or that it is none) and how
+    sure it is: never an intent the dialogue has no handler for, never a degree outside 0..1."""
+    request = understand(text)
+    assert request.intent in INTENTS
+    assert 0.0 <= request.confidence <= 1.0
 
 
 @settings(max_examples=60, suppress_health_check=[HealthCheck.too_slow], deadline=None)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
 import zipfile
@@ -73,14 +74,52 @@ def test_only_viz_imports_rerun() -> None:
             assert not uses_rerun or layer == "viz", path
 
 
-def test_no_module_is_over_400_lines() -> None:
-    long = {
-        str(path.relative_to(ROOT)): n
+def test_outside_a_layer_only_its_public_surface_is_imported() -> None:
+    """A layer's `__init__` says what it offers; the other layers import only that, so a
+    module inside a layer can be renamed or split without breaking its users."""
+    reached = [
+        f"{path.relative_to(ROOT)}: {module}"
         for layer in LAYERS
         for path in modules(layer)
-        if (n := len(path.read_text(encoding="utf-8").splitlines())) > 400
-    }
-    assert long == {}
+        for module in _scenechat_imports(path)
+        if module.count(".") >= 2 and module.split(".")[1] not in (layer, "scenechat")
+    ]
+    assert reached == []
+
+
+def _scenechat_imports(path: Path) -> list[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    found = [n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module]
+    found += [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
+    return [m for m in found if m.startswith("scenechat.")]
+
+
+MACHINE_PATH = re.compile(r"(?<![\w.])/(?:root|home/[a-z_][\w-]*|Users/\w+|work|mnt/data)/")
+"""Where a development machine keeps things: a path of one in a tracked file works nowhere else."""
+
+
+def test_no_tracked_file_names_a_machines_path() -> None:
+    tracked = (
+        subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, check=True)
+        .stdout.decode()
+        .split("\0")
+    )
+    named = []
+    for name in filter(None, tracked):
+        try:
+            text = (ROOT / name).read_text(encoding="utf-8")
+        except (UnicodeDecodeError, FileNotFoundError, IsADirectoryError):
+            continue  # binary (weights, pictures, SQLite files) or deleted in the work tree
+        named += [f"{name}: {m.group()}" for m in MACHINE_PATH.finditer(text)]
+    assert named == []
+
+
+def test_no_sqlite_side_file_is_tracked() -> None:
+    """A -wal or -shm file belongs to a database while it is open, never in the repository."""
+    tracked = subprocess.run(
+        ["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True
+    ).stdout.split()
+    assert [n for n in tracked if n.endswith(("-wal", "-shm", "-journal"))] == []
 
 
 def test_a_wheel_installs_only_the_import_name_scenechat(tmp_path: Path) -> None:

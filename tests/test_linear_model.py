@@ -43,6 +43,12 @@ def _trained(
     return near, linear_model.trained_on(near)
 
 
+def _best(made: linear_model.LinearIntentModel, near: IntentModel, text: str) -> Intent:
+    """The intent of the highest decision value for this text."""
+    decided = made.decision(*near.read(text)[1:])
+    return made.intents[int(decided.argmax())]
+
+
 def test_every_example_is_on_its_own_side_of_every_margin() -> None:
     near, made = _trained(EXAMPLES)
     for text, intent in EXAMPLES:
@@ -53,9 +59,9 @@ def test_every_example_is_on_its_own_side_of_every_margin() -> None:
 
 def test_a_new_utterance_goes_to_the_intent_whose_words_it_uses() -> None:
     near, made = _trained(EXAMPLES)
-    assert made.scores(*near.read("goodbye now")[1:]).best[0] == "quit"
-    assert made.scores(*near.read("how similar is the desk")[1:]).best[0] == "similarity"
-    assert made.scores(*near.read("label this the tea corner")[1:]).best[0] == "teach"
+    assert _best(made, near, "goodbye now") == "quit"
+    assert _best(made, near, "how similar is the desk") == "similarity"
+    assert _best(made, near, "label this the tea corner") == "teach"
 
 
 def test_the_model_is_trained_on_the_vectors_it_reads() -> None:
@@ -95,7 +101,7 @@ def test_separable_intents_are_learned_whatever_the_order(intents: int, seed: in
     near = IntentModel([t for t, _ in examples], [i for _, i in examples])
     made = linear_model.trained_on(near, seed=seed)
     for text, intent in examples:
-        assert made.scores(*near.read(text)[1:]).best[0] == intent
+        assert _best(made, near, text) == intent
 
 
 def test_saved_weights_are_used_only_when_their_shapes_fit() -> None:

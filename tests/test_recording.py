@@ -18,8 +18,8 @@ from scenechat.dialogue import DialogueManager
 from scenechat.grounding import demo_frame
 from scenechat.memory import IN_MEMORY, SceneMemory
 from scenechat.viz import paths, turn_logging
-from scenechat.viz.reading import entity_rows, transcript
 from scenechat.viz.recorder import open_recorder
+from scenechat.viz.recording_contents import entity_rows, transcript
 from tests.helpers import (
     EXAMPLES,
     SCENECHAT,

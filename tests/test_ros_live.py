@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import struct
 from collections.abc import Callable
+from pathlib import Path
 
 import pytest
 
@@ -224,7 +225,7 @@ def test_an_endpoint_with_nothing_behind_it_is_one_message() -> None:
     message = str(raised.value)
     assert f"cannot reach a Zenoh router at {endpoint}" in message
     assert "\n" not in message
-    assert "/root/" not in message
+    assert str(Path.home()) + "/" not in message  # no path of the machine it was built on
     assert ".cargo" not in message
 
 

@@ -18,10 +18,9 @@ from scenechat.dialogue.manager import HANDLERS
 from scenechat.grounding import demo_frame
 from scenechat.language import default_reader
 from scenechat.language.evaluation import corpus, evaluate_lines, learned_names
-from scenechat.language.name_grounding import _after_lead_in
 from scenechat.language.reader import read
 from scenechat.language.request import INTENTS, Request
-from scenechat.language.slot_grounding import _cut_to_things, names_a_thing
+from scenechat.language.slot_grounding import cut_to_things, name_after_lead_in, names_a_thing
 from scenechat.language.understanding import refused
 from scenechat.memory import IN_MEMORY, SceneMemory
 
@@ -166,7 +165,7 @@ def test_an_object_phrase_is_cut_to_the_words_that_name_things(phrase: str, cut:
     not a book (removing book B for "get rid of the book nook" was the bug)."""
     things = frozenset({"plate", "notebook", "bowl", "book", "cup"})
     language = frozenset({"back", "been", "put", "you", "shift", "like", "left", "of", "the"})
-    assert _cut_to_things(phrase, things, language) == cut
+    assert cut_to_things(phrase, things, language) == cut
 
 
 @pytest.mark.parametrize(
@@ -180,7 +179,7 @@ def test_words_saying_how_a_scene_is_named_are_not_its_name(name: str, plain: st
     """ "known" and "it" are words of the language, "tea" is not: "tea as usual" is a name;
     "call" and "name" lead in only after such words ("name tag corner" is a name)."""
     language = frozenset({"known", "it", "as", "what", "i", "would", "call", "name", "tag"})
-    assert _after_lead_in(name, language) == plain
+    assert name_after_lead_in(name, language) == plain
 
 
 def test_an_edit_without_an_action_changes_nothing_on_the_table() -> None:

@@ -19,7 +19,7 @@ from rerun.chunk import RrdReader
 
 from scenechat.viz import paths
 from scenechat.viz.hierarchy_layout import degree_spots, label_box, node_positions
-from scenechat.viz.reading import entity_paths, entity_rows
+from scenechat.viz.recording_contents import entity_paths, entity_rows
 from tests.helpers import EXAMPLES, recorded, scenechat
 
 

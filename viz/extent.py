@@ -23,10 +23,6 @@ class Extent:
             a >= b for a, b in zip(self.high, other.high, strict=True)
         )
 
-    @property
-    def width_m(self) -> float:
-        return max(self.high[0] - self.low[0], self.high[1] - self.low[1], 0.3)
-
     def widened(self, *, margin: float = 0.15, least_m: float = 0.8) -> Extent:
         """This extent with `margin` of its width added on every side of the table plane, at
         least `least_m` across, and room for a stack of objects on top: what a view frames, so

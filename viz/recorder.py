@@ -18,7 +18,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from scenechat.dialogue.turn import TurnEvent
+from scenechat.dialogue import TurnEvent
 from scenechat.viz import paths
 from scenechat.viz.blueprint import default_blueprint
 from scenechat.viz.extent import Extent

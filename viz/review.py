@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from scenechat.viz import paths
-from scenechat.viz.reading import entity_paths, entity_rows, transcript
+from scenechat.viz.recording_contents import entity_paths, entity_rows, transcript
 
 LOOPBACK = "127.0.0.1"
 

@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from scenechat.dialogue.turn import TurnEvent
+from scenechat.dialogue import TurnEvent
 from scenechat.grounding import GroundedScene
 from scenechat.reasoner import SceneClass, reduced
 from scenechat.viz import palette, paths

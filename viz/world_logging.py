@@ -17,8 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from scenechat.grounding import GroundedScene
-from scenechat.grounding.frame import laid_out
+from scenechat.grounding import GroundedScene, laid_out
 from scenechat.viz import palette, paths
 from scenechat.viz.blueprint import ELEVATION_DEG, metres_per_px
 from scenechat.viz.extent import Extent

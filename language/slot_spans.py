@@ -1,44 +1,26 @@
-"""Reading slots: the language's examples as templates (slot_templates.py) matched against an
-utterance.
+"""Where a free slot's words begin and end: a name or an object phrase cut from the typed
+text without the articles, fillers and trailing phrases at its ends, up to the clause it
+belongs to ("a breakfast table, please remember it" -> "breakfast table").
 
-Anything before a template is allowed ("ok robot, could you forget the cafe"). The template
-that matches with the most of its own words wins; free slots (names, object phrases) are then
-cut from the typed text, without the articles and fillers at their ends, and the others
-(places, directions, numbers) are read as their vocabulary's values.
+Templates (slot_templates.py) say roughly where a slot is by the words around it; these rules
+say exactly which of the words in that stretch are the slot's.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
-from typing import Any
 
-from scenechat.language.description import FREE_SLOTS, Form
-from scenechat.language.slot_templates import (
-    ARTICLES,
-    DEMONSTRATIVES,
-    TAIL,
-    Template,
-    Templates,
-)
-from scenechat.language.slot_values import word_slot
 from scenechat.language.wording import Wording
 
+ARTICLES = frozenset({"a", "an", "the", "my", "our", "your"})
+"""Words a template takes any of in their place ("this is a desk", "this is the desk")."""
+DEMONSTRATIVES = frozenset({"this", "that", "these", "those"})
+"""Never the first word of a name or object phrase, but words of their own in a template:
+"this is a desk" is not "is a desk"."""
 EDGE_FILLERS = frozenset(
     {"please", "thanks", "now", "again", "then", "robot", "ok", "so", "just", "one", "ones"}
 )
 """Words that are never the first or last word of a name or an object phrase."""
-OBJECT_SLOTS = frozenset({"object", "landmark"})
-TAIL_COST = 0.5
-"""An edit may end in a few words its template does not have ("move C right again", "shift
-C2 back a little bit"); each costs the template this much of its fit."""
-LEAST_FIT = -1.5
-"""A template reading whose free slots swallowed this many more words of the language than
-the template has of its own ("how similar is this to" read as a scene "similar is this
-to") is no reading."""
-SWALLOWED_COST = 0.75
-"""What a word of the language inside a name or object phrase costs a template's fit."""
 LEADING_WORDS = frozenset(
     {"scene", "setup", "arrangement", "layout", "called", "named", "one", "thing"}
     | {"is", "are", "was", "were", "do", "does", "did", "has", "have", "had"}
@@ -52,7 +34,6 @@ NEVER_FIRST_IN_A_NAME = frozenset(
 )
 """A scene name is a noun phrase: it never starts with a person or a preposition ("teach me
 some spanish", "remember to call the dentist" name no scene)."""
-NAME_SLOTS = frozenset({"name", "other", "new_name"})
 FUNCTION_WORDS = (
     ARTICLES
     | DEMONSTRATIVES
@@ -120,132 +101,6 @@ TRAILING_PHRASES = (
 )
 
 
-@dataclass(frozen=True, slots=True)
-class SlotReading:
-    """What a template read: the form, its slots, and how much of the utterance it explained."""
-
-    form: Form
-    slots: Mapping[str, Any]
-    literal_words: int
-    fit: float
-    """Its own words, less the language's words its free slots swallowed: the best fit wins."""
-    slot_words: frozenset[int] = frozenset()
-    """The utterance's words (by index) inside names and object phrases: never corrected."""
-
-
-def read_slots(
-    wording: Wording,
-    intents: Sequence[str],
-    *,
-    language: frozenset[str],
-    templates: Templates,
-    things: frozenset[str],
-) -> dict[str, SlotReading]:
-    """For each of `intents`, the best template reading of the utterance (if any matched):
-    the one with most of its own words, less the `language` words its free slots took."""
-    kept = [i for i, w in enumerate(wording.words) if w.text != "please"]
-    text = " ".join(wording.words[i].text for i in kept) + " "
-    starts = _word_starts(text)
-    present = frozenset(text.split())
-    best: dict[str, SlotReading] = {}
-    for intent in intents:
-        known = templates.get(intent)
-        reading = _best_reading(
-            wording,
-            known.candidates(present) if known is not None else [],
-            text,
-            starts,
-            kept,
-            present=present,
-            language=language,
-            templates=templates,
-            objects=things,
-        )
-        if reading is not None:
-            best[intent] = reading
-    return best
-
-
-def _best_reading(
-    wording: Wording,
-    candidates: Sequence[Template],
-    text: str,
-    starts: list[int],
-    kept: list[int],
-    *,
-    present: frozenset[str],
-    language: frozenset[str],
-    templates: Templates,
-    objects: frozenset[str],
-) -> SlotReading | None:
-    best: SlotReading | None = None
-    for template in candidates:
-        if best is not None and best.fit >= template.literal_words:
-            break  # most specific first: no later template can fit better
-        if not template.needs <= present:
-            continue
-        match = templates.pattern(template).fullmatch(text)
-        if match is None:
-            continue
-        slots = _slots(wording, match, starts, kept)
-        if slots is None:
-            continue
-        inside = frozenset(
-            kept[k]
-            for name, value in match.groupdict().items()
-            if value is not None and name in FREE_SLOTS
-            for k in range(starts.index(match.start(name)), starts.index(match.start(name))
-                           + value.count(" ") + 1)
-        )  # fmt: skip
-        groups = match.groupdict()
-        swallowed = sum(
-            word in language
-            and word not in ARTICLES
-            and not (name in OBJECT_SLOTS and (word in objects or word in PHRASE_WORDS))
-            for name in FREE_SLOTS & slots.keys()
-            for word in str(slots[name]).casefold().split()
-        )  # what the slot kept, not what its clause's comma cut off; an object word in an
-        # object phrase is where it belongs
-        fit = template.literal_words - SWALLOWED_COST * swallowed
-        fit -= TAIL_COST * len((groups.get(TAIL) or "").split())
-        if fit < LEAST_FIT:
-            continue
-        if best is None or fit > best.fit:
-            fixed = template.form.fixed
-            best = SlotReading(
-                template.form, {**fixed, **slots}, template.literal_words, fit, inside
-            )
-    return best
-
-
-def _word_starts(text: str) -> list[int]:
-    return [m.start() for m in re.finditer(r"\S+", text)]
-
-
-def _slots(
-    wording: Wording, match: re.Match[str], starts: list[int], kept: list[int]
-) -> dict[str, Any] | None:
-    slots: dict[str, Any] = {}
-    for name, value in match.groupdict().items():
-        if value is None or name == TAIL:
-            continue
-        if name in FREE_SLOTS:
-            first = starts.index(match.start(name))
-            last = first + value.count(" ")
-            indices = kept[first : last + 1]
-            if name in NAME_SLOTS:
-                indices = _before_a_clause(wording, indices)
-            cut = trimmed(wording, indices, pointing=name in OBJECT_SLOTS)
-            if cut is None or (
-                name in NAME_SLOTS and cut.split()[0].casefold() in NEVER_FIRST_IN_A_NAME
-            ):
-                return None
-            slots[name] = cut
-        else:
-            slots.update(word_slot(name, value))
-    return slots
-
-
 def trimmed(wording: Wording, indices: list[int], *, pointing: bool = False) -> str | None:
     """The typed words at `indices`, without articles and fillers at either end, up to a
     clause's comma ("a breakfast table, please remember it"); never only a pronoun, except
@@ -307,7 +162,7 @@ _CLAUSE_SUBJECTS = frozenset(
 )  # fmt: skip
 
 
-def _before_a_clause(wording: Wording, indices: list[int]) -> list[int]:
+def before_a_clause(wording: Wording, indices: list[int]) -> list[int]:
     """A name's words up to a clause that follows it ("creative desk before she sees it",
     "sewing table if it isn't too much bother"): a conjunction and then a subject."""
     words = [wording.words[i].text for i in indices]

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from scenechat.dialogue.replies import place_words
-from scenechat.language.request import Request
+from scenechat.language import Request
 
 
 def what_it_would_do(request: Request) -> str:
