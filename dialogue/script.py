@@ -24,6 +24,7 @@ from scenechat.grounding import (
     is_bag,
     load_frame,
     parse_frame_text,
+    read_text_file,
 )
 
 MAX_SCRIPT_BYTES = 10_000_000
@@ -72,18 +73,13 @@ class ScriptResult:
 
 def read_script(path: Path) -> list[Step]:
     """The steps of a script file; an unreadable file is one ScriptError."""
-    if path.is_dir():
-        raise ScriptError(f"script {path}: is a directory; give a dialogue script file")
-    try:
-        if path.stat().st_size > MAX_SCRIPT_BYTES:
-            raise ScriptError(f"script {path}: larger than {MAX_SCRIPT_BYTES} bytes")
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScriptError(f"script {path}: no such file") from None
-    except UnicodeDecodeError:
-        raise ScriptError(f"script {path}: not UTF-8 text; save it as UTF-8") from None
-    except OSError as error:
-        raise ScriptError(f"script {path}: cannot be read ({error.strerror})") from None
+    text = read_text_file(
+        path,
+        what="script",
+        expected="a dialogue script",
+        error=ScriptError,
+        max_bytes=MAX_SCRIPT_BYTES,
+    )
     return list(parse_script(text))
 
 

@@ -62,6 +62,7 @@ from scenechat.grounding.ros_messages import require_ros
 from scenechat.grounding.scene import GroundedScene, RelationDegree, ground
 from scenechat.grounding.spatial import directional_degrees
 from scenechat.grounding.stream import FrameStream
+from scenechat.grounding.text_file import read_text_file
 from scenechat.grounding.vocabulary import CONVERSES, GEOMETRIC_RELATIONS, RELATION_LABELS
 from scenechat.grounding.zenoh_source import (
     DEFAULT_ENDPOINT,
@@ -124,6 +125,7 @@ __all__ = [
     "parse_object_phrase",
     "placed",
     "placement",
+    "read_text_file",
     "related_to",
     "relation_degrees",
     "relation_holds",

@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from scenechat.grounding.errors import FrameError
+from scenechat.grounding.text_file import read_text_file
 from scenechat.grounding.vocabulary import RELATION_LABELS
 
 DEFAULT_SIZE_M: tuple[float, float, float] = (0.1, 0.1, 0.1)
@@ -99,16 +100,7 @@ def laid_out(frame: Frame) -> tuple[PerceivedObject, ...]:
 def load_frame(path: Path) -> Frame:
     """A frame from a JSON file; a missing, unreadable or malformed file is one FrameError."""
     source = str(path)
-    if path.is_dir():
-        raise FrameError(f"frame {source}: is a directory; expected a JSON frame file")
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise FrameError(f"frame {source}: no such file; give the path of a JSON frame") from None
-    except UnicodeDecodeError:
-        raise FrameError(f"frame {source}: not UTF-8 text; expected a JSON frame") from None
-    except OSError as error:
-        raise FrameError(f"frame {source}: cannot be read ({error.strerror})") from None
+    text = read_text_file(path, what="frame", expected="a JSON frame", error=FrameError)
     return parse_frame_text(text, source=source)
 
 
