@@ -24,6 +24,7 @@ def similarity(ctx: Context, utterance: str, request: Request) -> Turn:
         return other if isinstance(other, Turn) else _relation(ctx, utterance, named, other)
     degree = ctx.degrees().get(named, 0.0)
     ctx.topic = named
+    ctx.object_answer = None
     if degree >= ctx.memory.settings.threshold:
         reply = f"Yes: this is {replies.graded(named, degree)}."
     elif degree > 0.0:

@@ -8,6 +8,7 @@ the current scene's degrees, computed once per world and class table.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -24,6 +25,17 @@ MAX_MENTIONED = 8
 """How many recently named objects pronouns may point back at."""
 MAX_UNDO = 50
 """How many changes (edits of the demo table, changes to memory) "undo" keeps in order."""
+
+
+@dataclass(frozen=True, slots=True)
+class ObjectAnswer:
+    """The object the last answer was about, how well it fits the words said for it, and the
+    next best: what "how sure are you?" rests on after a question about the table."""
+
+    phrase: str
+    object_id: str
+    degree: float
+    runner_up: tuple[str, float] | None = None
 
 
 class Context:
@@ -47,6 +59,8 @@ class Context:
         """What the robot asked and waits to have answered (at most one thing)."""
         self.topic: str | None = None
         """The learned scene the last answer was about: what "why?" explains."""
+        self.object_answer: ObjectAnswer | None = None
+        """The object the last answer was about, when it was about one rather than a scene."""
         self.mentioned: list[Mention] = []
         """Object ids the conversation named, most recent first: what "it", "that one" and
         "the other book" point back at."""

@@ -13,7 +13,7 @@ from dataclasses import replace
 
 from scenechat.dialogue import replies
 from scenechat.dialogue.caution import plausible_name
-from scenechat.dialogue.context import Context
+from scenechat.dialogue.context import Context, ObjectAnswer
 from scenechat.dialogue.explanations import explanation
 from scenechat.dialogue.questions import AskName
 from scenechat.dialogue.turn import Turn
@@ -25,6 +25,11 @@ _CORRECTING = re.compile(
     re.IGNORECASE,
 )
 """How a correction starts: "no wait, call it a study desk", "actually, name it ..."."""
+_NAMING = re.compile(
+    r"\b(?:call|name|named|called|meant|mean|it's|its|it is|rather|instead)\b", re.I
+)
+"""Words that give the new name: with a correction's opener, the correction is meant for sure
+("no wait, call it a study desk"); "no, is it near?" corrects nothing."""
 
 
 def as_correction(ctx: Context, utterance: str, reading: Reading) -> Reading:
@@ -33,15 +38,17 @@ def as_correction(ctx: Context, utterance: str, reading: Reading) -> Reading:
     reader put first; a new name that is only a filler ("wait", "sorry") is none."""
     if ctx.just_taught is None:
         return reading
+    correcting = _CORRECTING.match(utterance) is not None
     for request in (reading.request, reading.runner_up):
         if request is None:
             continue
-        if request.intent == "correct" and _a_new_name(request.new_name):
-            return Reading(replace(request, confidence=1.0), said=reading.said)
-        correcting = _CORRECTING.match(utterance) is not None
+        first = request is reading.request
+        sure = 1.0 if correcting and _NAMING.search(utterance) else request.confidence
+        if request.intent == "correct" and (first or correcting) and _a_new_name(request.new_name):
+            return Reading(replace(request, confidence=sure), said=reading.said)
         if request.intent == "teach" and correcting and _a_new_name(request.name):
             meant = replace(
-                request, intent="correct", new_name=request.name, name=None, confidence=1.0
+                request, intent="correct", new_name=request.name, name=None, confidence=sure
             )
             return Reading(meant, said=reading.said)
     return reading
@@ -91,7 +98,10 @@ def deny(ctx: Context, utterance: str, request: Request) -> Turn:
 
 
 def confidence(ctx: Context, utterance: str, _: Request) -> Turn:
-    """How sure the last answer about a scene was: its degree and what it rests on."""
+    """How sure the last answer was: about an object, how well it fits the words and the next
+    best; about a scene, its degree and what it rests on."""
+    if ctx.object_answer is not None and _on_the_table(ctx, ctx.object_answer.object_id):
+        return ctx.turn(utterance, "confidence", _object_sureness(ctx, ctx.object_answer))
     named = ctx.topic
     if named is None or named not in ctx.memory.names():
         reply = "I have not said what anything is yet: ask 'what is this?' first."
@@ -100,3 +110,19 @@ def confidence(ctx: Context, utterance: str, _: Request) -> Turn:
     sure = f"As sure as its degree: this is {replies.graded(named, degree)}."
     because = explanation(named, ctx.memory.scene_class(named), ctx.individual, degree)
     return ctx.turn(utterance, "confidence", f"{sure} {because}", scene=ctx.individual)
+
+
+def _on_the_table(ctx: Context, object_id: str) -> bool:
+    return any(o.id == object_id for o in ctx.world.frame.objects)
+
+
+def _object_sureness(ctx: Context, answer: ObjectAnswer) -> str:
+    """ "'the left book' fits B to 0.85; the next best, D, to 0.30. B is a book to 1.00."."""
+    said = answer.phrase.strip(" ?.!")
+    fits = f"{said!r} fits {answer.object_id} to {replies.degree_text(answer.degree)}"
+    if answer.runner_up is not None:
+        other, degree = answer.runner_up
+        fits += f"; the next best, {other}, to {replies.degree_text(degree)}"
+    item = next(o for o in ctx.world.frame.objects if o.id == answer.object_id)
+    kind, kind_degree = item.likeliest_type()
+    return f"{fits}. {answer.object_id} is a {kind.lower()} to {replies.degree_text(kind_degree)}."

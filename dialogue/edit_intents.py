@@ -123,12 +123,15 @@ def _move(ctx: Context, utterance: str, request: Request) -> Turn:
 def _move_to(ctx: Context, utterance: str, request: Request) -> Turn:
     """ "move the cup next to D", "move them behind the laptop" (each of them, in turn)."""
     relation = request.relation or "near"
+    said_before = list(ctx.mentioned)
     landmarks = _landmarks(ctx, utterance, relation, request.landmark or "")
     if isinstance(landmarks, Turn):
         return landmarks
+    ctx.mentioned = said_before  # "put it next to D": "it" is what was said before, not D
     targets = _moved(ctx, utterance, request.object or "", excluding=landmarks)
     if isinstance(targets, Turn):
         return targets
+    ctx.mention(*landmarks)
     if set(targets) & set(landmarks):
         onto = {"above": "onto", "below": "under"}.get(relation, replies.place_words(relation))
         itself = next(i for i in targets if i in landmarks)

@@ -78,7 +78,9 @@ def _nothing_asked(ctx: Context, utterance: str, _: Request) -> Turn:
     return ctx.turn(utterance, "unknown", "There is nothing for me to confirm right now.")
 
 
-def _out_of_domain(ctx: Context, utterance: str, _: Request) -> Turn:
+def _out_of_domain(ctx: Context, utterance: str, request: Request) -> Turn:
+    if request.object and request.attribute:  # "how tall is the vase?", "what colour is it?"
+        return table_intents.attribute(ctx, utterance, request)
     return ctx.turn(utterance, "unknown", replies.OUT_OF_DOMAIN)
 
 
@@ -141,12 +143,8 @@ def _unclear(ctx: Context, utterance: str, reading: Reading) -> Turn | None:
             utterance, request, things=things, on_table=on_table, from_clause=reading.from_clause
         )
         or (request.intent == "undo" and not ctx.changed_here())
-        or (
-            request.intent in MEMORY_CHANGING
-            and request.confidence < settings.confirm_below
-            and not (request.intent == "correct" and ctx.just_taught is not None)
-        )
-    ):  # a correction right after a teach is one undoable rename of what was just said
+        or (request.intent in MEMORY_CHANGING and request.confidence < settings.confirm_below)
+    ):  # a correction said as one ("no, call it X") is sure; one only guessed at is asked
         ctx.ask(ConfirmRequest(request))
         return ctx.turn(utterance, "clarify", f"Shall I {what_it_would_do(request)}? (yes/no)")
     return None
@@ -291,13 +289,16 @@ class DialogueManager:
         """A question about objects that was answered: what "and the other one?" repeats."""
         if request.intent in CARRIED and turn.intent == request.intent:
             self.context.last_question = request
+        elif request.intent == "out_of_domain" and turn.intent == "describe":
+            self.context.last_question = replace(request, intent="describe")  # "what colour ..."
 
     def _answered_now(self, utterance: str, reading: Reading) -> Turn:
         ctx = self.context
-        request = reading.request
+        request = original = reading.request
         unsure = request.confidence < ctx.reader.settings.confirm_below or not complete(request)
-        if ctx.reader.refused(reading) or unsure or request.intent in CARRIED:
-            again = elided(utterance, ctx.last_question)
+        nothing_named = request.object is None and request.name is None
+        if ctx.reader.refused(reading) or unsure or request.intent in CARRIED or nothing_named:
+            again = elided(utterance, ctx.last_question)  # "and the right one?"
             if again is not None and ctx.question is None:  # "and the other one?"
                 reading = Reading(again, said=utterance)
         reading = as_correction(ctx, utterance, reading)
@@ -320,6 +321,8 @@ class DialogueManager:
         if request.corrected is not None and turn.intent != "unknown":  # not for a refusal
             reply = f"(I took that as \u201c{request.corrected}\u201d.) {turn.reply}"
             turn = replace(turn, reply=reply)
+        if turn.understood is None and request is not original:  # "and the other one?"
+            turn = replace(turn, understood=request.understood())
         return turn
 
     def _replayed(self, replay: Replay) -> Turn:

@@ -17,7 +17,7 @@ from dataclasses import replace
 
 from scenechat.dialogue import replies
 from scenechat.dialogue.choice import Choice
-from scenechat.dialogue.context import Context
+from scenechat.dialogue.context import Context, ObjectAnswer
 from scenechat.dialogue.questions import ConfirmReading, Picked
 from scenechat.dialogue.turn import Turn
 from scenechat.grounding import ObjectPhrase, Resolution, parse_object_phrase, resolve_phrase
@@ -72,6 +72,16 @@ def _kind_unclear(phrase: str, found: Resolution) -> bool:
     return sum(degree >= KIND_SURE for _, degree in found.candidates) > 1
 
 
+def _order_unsaid(phrase: str) -> bool:
+    """ "remove the first one": first from which side? Counted from the left when only asked
+    about, but never acted on unsaid."""
+    parsed = parse_object_phrase(phrase)
+    return parsed.ordinal is not None and not _SIDE_SAID.search(phrase)
+
+
+_SIDE_SAID = re.compile(r"\b(?:left|right|front|back|rear|top|bottom)", re.IGNORECASE)
+
+
 def _bare_kind(phrase: ObjectPhrase) -> bool:
     """Only a kind was said: nothing (id, side, order, landmark, pronoun) picks one out."""
     return (
@@ -110,12 +120,18 @@ def referred_object(
             return chosen[0]
     if not found.candidates:
         return not_found(ctx, utterance, intent, phrase, found)
+    if acting and _order_unsaid(phrase) and len(ctx.world.frame.objects) > 1:
+        reply = f"Counting from which side: {phrase.strip(' ?.!')!r} from the left, or the right?"
+        return ctx.turn(utterance, "clarify", reply)
     unclear = found.ambiguous or _kind_unclear(phrase, found)
     weak = acting and found.candidates[0][1] < ACT_FROM
     if unclear or weak or (found.plural and len(found.candidates) > 1):
         return which(ctx, utterance, phrase, found)
     ctx.mention(found.candidates[0][0])
-    return found.candidates[0]
+    best = found.candidates[0]
+    runner_up = found.candidates[1] if len(found.candidates) > 1 else None
+    ctx.object_answer = ObjectAnswer(phrase, best[0], best[1], runner_up)
+    return best
 
 
 def referred_objects(

@@ -85,6 +85,7 @@ def widen(ctx: Context, utterance: str, question: ConfirmWiden) -> Turn:
 
 
 def recognise(ctx: Context, utterance: str, _: Request) -> Turn:
+    ctx.object_answer = None  # the answer is about the scene now, whatever it finds
     matches = ctx.matches()
     reply = _recognition_reply(ctx, matches)
     return ctx.turn(utterance, "recognise", reply, scene=ctx.individual, matches=tuple(matches))
@@ -101,11 +102,13 @@ def _recognition_reply(ctx: Context, matches: list[Match]) -> str:
     like = [replies.graded(m.name, m.degree) for m in matches if m.degree < threshold]
     if sure:
         ctx.topic = matches[0].name
+        ctx.object_answer = None
         reply = f"This is {replies.joined(sure)}."
         return reply + (f" It is also like {replies.joined(like)}." if like else "")
     ctx.ask(AskName(ctx.individual))
     if like:
         ctx.topic = matches[0].name
+        ctx.object_answer = None
         return (
             f"I don't recognise this scene. It is most like {replies.joined(like[:3])}. "
             "What is it? Tell me its name."

@@ -19,18 +19,38 @@ from scenechat.language import Request
 
 
 def describe(ctx: Context, utterance: str, request: Request) -> Turn:
-    """The whole table, or one object when one is named ("tell me about the left book")."""
+    """The whole table, or one object when one is named ("tell me about the left book"), or
+    one property of it ("and the right one?" after "how big is the left cup?")."""
+    if request.object and request.attribute:
+        return attribute(ctx, utterance, request)
     if request.object:
         referred = referred_object(ctx, utterance, "describe", request.object)
         if isinstance(referred, Turn):
             return referred
         object_id, degree = referred
-        reply = table_talk.location(
-            ctx.world, object_id, degree=degree, phrase=spoken(ctx, request.object)
-        )
+        said = spoken(ctx, request.object)
+        reply = table_talk.location(ctx.world, object_id, degree=degree, phrase=said)
         return ctx.turn(utterance, "describe", reply, objects=[object_id])
     reply = table_talk.description(ctx.world)
     return ctx.turn(utterance, "describe", reply, scene=ctx.individual)
+
+
+def attribute(ctx: Context, utterance: str, request: Request) -> Turn:
+    """ "how tall is the vase?": its height, from its box; "what colour is the left book?":
+    that the robot cannot see colours, said of the object meant with what it does perceive.
+    When the words fit no object on the table, that it cannot answer such questions at all."""
+    found = resolution(ctx, request.object or "")
+    if not found.candidates:
+        return ctx.turn(utterance, "unknown", replies.OUT_OF_DOMAIN)
+    referred = referred_object(ctx, utterance, "describe", request.object or "", found)
+    if isinstance(referred, Turn):
+        return referred
+    object_id, degree = referred
+    said = spoken(ctx, request.object or "")
+    reply = table_talk.attribute(
+        ctx.world, object_id, request.attribute or "", degree=degree, phrase=said
+    )
+    return ctx.turn(utterance, "describe", reply, objects=[object_id])
 
 
 def locate(ctx: Context, utterance: str, request: Request) -> Turn:

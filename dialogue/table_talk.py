@@ -64,6 +64,41 @@ def location(
     return f"{named} is {replies.joined(replies.cut(said, limit, more='{} more relations'))}."
 
 
+MEASURED = {"size", "height", "width", "length", "thickness"}
+"""What the robot can say of one object from its box; the rest it cannot perceive."""
+UNSEEN = {
+    "colour": "its colour", "contents": "what is in it", "condition": "what state it is in",
+    "owner": "whose it is", "weight": "its weight", "material": "what it is made of",
+}  # fmt: skip
+
+
+def attribute(
+    world: GroundedScene, object_id: str, about: str, *, degree: float, phrase: str
+) -> str:
+    """ "how tall is the vase?": `A (a vase, 0.90) is 30 cm tall.` What the robot measures it
+    says; what it cannot perceive (a colour, what is inside) it says it cannot, and then what
+    it does know, so the answer is never a guess."""
+    item = object_of(world, object_id)
+    width, depth, height = (round(100.0 * v) for v in item.size_m)
+    named = f"{object_id} ({typed(item)})"
+    measured = {
+        "size": f"{width} cm wide, {depth} cm deep and {height} cm tall",
+        "height": f"{height} cm tall",
+        "width": f"{width} cm wide",
+        "length": f"{max(width, depth)} cm long",
+        "thickness": f"{min(width, depth, height)} cm thick",
+    }
+    if about in measured:
+        return f"{named} is {measured[about]}."
+    if about == "kind":
+        kinds = sorted(item.types, key=lambda t: -t[1])
+        listed = [f"a {name.lower()} ({replies.degree_text(d)})" for name, d in kinds]
+        return f"{object_id} is {replies.joined(listed)}, as far as I can tell."
+    unseen = UNSEEN.get(about, "that")
+    known = location(world, object_id, degree=degree, phrase=phrase)
+    return f"I cannot see {unseen}: I perceive only types, sizes and places. {known}"
+
+
 def locations(world: GroundedScene, found: Sequence[tuple[str, float]], *, phrase: str) -> str:
     """Where each of several objects is ("where are the cups?"), the strongest relations each."""
     said = [

@@ -42,6 +42,8 @@ FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
 
 BETWEEN = "between"
+SIDE_EDGE_SHARE = 0.25
+"""How far past the centre, as a share of the half-width, an object is fully on a side."""
 """The one relation of two landmarks: a phrase's `relation`, and `relation_holds`'s."""
 _NOISE = 1e-12  # spatial.DEAD_ZONE_RAD: no direction is exact to better than this
 
@@ -287,10 +289,13 @@ def resolve_region(world: GroundedScene, region: str) -> tuple[tuple[str, float]
     """The objects on that side of the table (or in its middle), best first, degrees > 0;
     `region` is left, right, front, back or middle (anything else is a ValueError).
 
-    Relative to the spread of the object centres in the observer's view: with c its centre
-    and s the larger of its two half-widths, left(x) = clip((c_across - x_across) / s, 0, 1)
-    (right, front, back alike) and middle(x) = clip(1 - max(|x - c| per axis) / s, 0, 1). One
-    scale for both axes keeps a row of objects with a centimetre of depth from having a "front".
+    A side is a half of the spread of the object centres in the observer's view, soft at its
+    edge: with c the centre of that spread and s the larger of its two half-widths, an object
+    is fully on the left once it is a quarter of s left of c, left(x) = clip((c_across -
+    x_across) / (s / 4), 0, 1) (right, front, back alike), and middle(x) = clip(1 - max(|x -
+    c| per axis) / s, 0, 1). "What is on the left?" means the left half, not a gradient to the
+    leftmost object (that is what "the leftmost" asks). One scale for both axes keeps a row of
+    objects with a centimetre of depth from having a "front".
     """
     if region not in ("left", "right", "front", "back", "middle"):
         raise ValueError(f"no region {region!r}; expected left, right, front, back or middle")
@@ -303,15 +308,17 @@ def resolve_region(world: GroundedScene, region: str) -> tuple[tuple[str, float]
     scale = max(u.max() - u.min(), v.max() - v.min()) / 2.0
     if scale <= COINCIDENT_M:  # one object, or all at one place: no sides, all middle
         degrees = np.full(placed.size, 1.0 if region == "middle" else 0.0)
+    elif region == "middle":
+        off_centre = np.maximum(np.abs(u - centre_u), np.abs(v - centre_v))
+        degrees = np.clip(1.0 - off_centre / scale, 0.0, 1.0)
     else:
         offsets = {
             "left": centre_u - u,
             "right": u - centre_u,
             "front": centre_v - v,
             "back": v - centre_v,
-            "middle": scale - np.maximum(np.abs(u - centre_u), np.abs(v - centre_v)),
         }
-        degrees = np.clip(offsets[region] / scale, 0.0, 1.0)
+        degrees = np.clip(offsets[region] / (SIDE_EDGE_SHARE * scale), 0.0, 1.0)
     ids = world.frame.object_ids()
     order = np.argsort(-degrees, kind="stable")
     return tuple((ids[placed[i]], float(degrees[i])) for i in order if degrees[i] > 0.0)

@@ -23,7 +23,7 @@ words in `grounding/phrase_words.py`; the names of theirs that callers import fr
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -147,6 +147,8 @@ def resolve_phrase(
     fit = _kind_fit(world, phrase, synonyms=synonyms, mentioned=mentioned)
     if isinstance(fit, Resolution):
         return fit
+    if _between_the_others(phrase):  # "the book between the other two": the middle book
+        phrase = replace(phrase, relation=None, landmarks=(), side="middle")
     landmark = _landmark_fit(world, phrase, synonyms=synonyms, mentioned=mentioned)
     if isinstance(landmark, Resolution):
         return landmark
@@ -277,6 +279,17 @@ def _other(
 
 
 # -- landmarks -------------------------------------------------------------------------------
+def _between_the_others(phrase: ObjectPhrase) -> bool:
+    """ "between the other two", "between the others": its landmarks are the rest of its own
+    kind, so it is the one in the middle of them."""
+    return (
+        phrase.relation == BETWEEN
+        and len(phrase.landmarks) == 1
+        and phrase.landmarks[0].pronoun == "other"
+        and phrase.landmarks[0].head in (None, phrase.head)
+    )
+
+
 def _landmark_fit(
     world: GroundedScene,
     phrase: ObjectPhrase,

@@ -209,7 +209,7 @@ def example(marked: str, *, batch: str = "") -> Example:
     """An example from its marked text: "put a [cup](object) [on](relation) [B](landmark)"."""
     slots = tuple((m["slot"], m["value"]) for m in _MARK.finditer(marked))
     for slot, _ in slots:
-        if slot not in SLOT_NAMES and slot != "distance_m":
+        if slot not in SLOT_NAMES and slot not in ("distance_m", "attribute"):
             raise LanguageSourceError(f"language.toml: unknown slot {slot!r} in {marked!r}")
     text = _MARK.sub(lambda m: m["value"], marked)
     return Example(text=text, slots=slots, marked=marked, batch=batch)

@@ -196,6 +196,8 @@ def _slots_of(fixed: Any, marked: Sequence[tuple[str, str]]) -> dict[str, Any]:
 
     slots: dict[str, Any] = {k: v for k, v in dict(fixed).items() if k != "missing"}
     for slot, value in marked:
+        if slot == "attribute":
+            continue  # a detail of describe, not a slot the held-out sets mark
         if slot in ("relation", "direction", "scene_number", "distance_cm", "distance_m", "region"):
             try:
                 slots.update(word_slot(slot, value.casefold()))

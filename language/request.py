@@ -79,6 +79,11 @@ class Request:
     region: str | None = None
     """A side of the table ("what is on the left side of the table?"): left, right, front,
     back or middle."""
+    attribute: str | None = None
+    """What one object is asked about ("how tall is the vase?"): size, height, width, length,
+    thickness, weight, colour, contents, condition, owner, kind or material. Such a question is
+    `out_of_domain` for the language, with `object` and `attribute` kept for the dialogue's
+    answer; not a slot of the interface, but said back in `understood`."""
     object_phrase: ObjectPhrase | None = None
     """`object` read as a phrase: its kind, id, side, order, landmark, pronoun."""
     landmark_phrase: ObjectPhrase | None = None
@@ -95,4 +100,5 @@ class Request:
 
     def understood(self) -> dict[str, Any]:
         """The JSON turn's `understood`: intent, confidence and the filled slots."""
-        return {"intent": self.intent, "confidence": self.confidence, **self.slots()}
+        about = {"attribute": self.attribute} if self.attribute else {}
+        return {"intent": self.intent, "confidence": self.confidence, **self.slots(), **about}

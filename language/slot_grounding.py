@@ -107,8 +107,11 @@ def cut_to_things(said: str, things: frozenset[str], language: frozenset[str]) -
     words = said.split(" ")
     folded = [w.casefold().strip(".,!?") for w in words]
     marks = [
-        k for k, w in enumerate(folded) if _names_thing(w, things) and w not in ARTICLES
-    ]  # "a" is an article before it is object A
+        k
+        for k, w in enumerate(folded)
+        if _names_thing(w, things)
+        and (w not in ARTICLES or (k > 0 and w in things and folded[k - 1] in things))
+    ]  # "a" is an article before it is object A, unless a kind said it is ("book A")
     if not marks:
         return said
     last = marks[-1]

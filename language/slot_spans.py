@@ -27,6 +27,9 @@ LEADING_WORDS = frozenset(
 )
 """Words before a name that are not part of it ("the scene called library", "this setup the
 office desk", "where did the blue mug end up"), unless they are all there is."""
+HEADS = frozenset({"one", "thing"})
+"""Words that lead a name in ("this one is called ...") but head an object phrase ("the thing
+on the far right"): kept there."""
 PRONOUNS = frozenset({"it", "this", "that", "them", "these", "those", "one", "here", "there"})
 NEVER_FIRST_IN_A_NAME = frozenset(
     {"me", "us", "you", "him", "them", "i", "we"}
@@ -113,16 +116,19 @@ def trimmed(wording: Wording, indices: list[int], *, pointing: bool = False) -> 
     pointed = before >= 0 and wording.words[before].text in _POINTING_WORDS
     if pointing and words in (["one"], ["ones"]) and pointed:
         return wording.span(before, indices[-1]).strip(" \"'`?!.,;:")  # "remove that one"
+    if pointing and len(words) == 1 and wording.words[indices[0]].typed == "A":
+        return "A"  # "put a cup next to A": object A, not the article it is spelt as
     while words and (
         words[0] in ARTICLES | DEMONSTRATIVES
         or words[0] in EDGE_FILLERS
-        or (words[0] in LEADING_WORDS and len(words) > 1)
+        or (words[0] in LEADING_WORDS and len(words) > 1 and not (pointing and words[0] in HEADS))
     ):
         words, indices = words[1:], indices[1:]
     trimmed = True
     while words and trimmed:
         trimmed = False
-        if words[-1] in EDGE_FILLERS:
+        head_one = pointing and words[-1] in ("one", "ones") and len(words) > 1
+        if words[-1] in EDGE_FILLERS and not head_one:  # "the rightmost one" keeps its head
             words, indices, trimmed = words[:-1], indices[:-1], True
         for tail in TRAILING_PHRASES:
             if len(words) > len(tail) and tuple(words[-len(tail) :]) == tail:

@@ -52,7 +52,9 @@ class Template:
 INDEFINITE = ("a", "an", "another", "some", "one more")
 DEFINITE = ("the", "my", "our", "your", "this", "that", "these", "those")
 _ANY_ARTICLE = r"(?:(?:a|an|the|my|our|your) )?"
-_NO_ARTICLE = "(?!(?:" + "|".join((*INDEFINITE, *DEFINITE)) + ") )"
+_NO_ARTICLE = "(?!(?:" + "|".join((*INDEFINITE, *DEFINITE)) + r") \S)"
+"""No article before a slot's first word; a last word spelt like one is an object ("next to
+A")."""
 STRICT_ARTICLES = frozenset({"edit"})
 """Intents whose articles mean something: "put a cup on B" adds one, "put the cup on B"
 moves the one there. Elsewhere any article stands for any other."""

@@ -76,11 +76,25 @@ REGIONS: Mapping[str, str] = {
     "center": "middle",
 }
 """Sides of the table as people name them ("on the right-hand side", "in the centre")."""
+ATTRIBUTES: Mapping[str, str] = {
+    "size": "size", "big": "size", "large": "size", "small": "size", "huge": "size",
+    "tall": "height", "high": "height",
+    "wide": "width", "narrow": "width", "long": "length",
+    "thick": "thickness", "thin": "thickness",
+    "heavy": "weight",
+    "colour": "colour", "color": "colour", "coloured": "colour", "colored": "colour",
+    "full": "contents", "empty": "contents", "inside": "contents",
+    "clean": "condition", "dirty": "condition", "broken": "condition",
+    "whose": "owner",
+    "kind": "kind", "type": "kind", "sort": "kind", "brand": "kind", "made of": "material",
+}  # fmt: skip
+"""What people ask about one object ("how big is the cup?", "what colour is it?")."""
 
 _NUMBER = r"\d+(?:\.\d+)?|" + _alternatives(list(NUMBERS))
 SLOT_PATTERNS: Mapping[str, str] = {
     "relation": _alternatives([p for p, _ in PLACES]),
     "region": _alternatives(list(REGIONS)),
+    "attribute": _alternatives(list(ATTRIBUTES)),
     "direction": _alternatives(list(DIRECTIONS)),
     "scene_number": r"s?[123]|one|two|three|first|second|third",
     "distance_cm": _NUMBER,
@@ -88,13 +102,18 @@ SLOT_PATTERNS: Mapping[str, str] = {
 }
 
 
+WORD_VALUES: Mapping[str, Mapping[str, Any]] = {
+    "relation": dict(PLACES),
+    "region": REGIONS,
+    "direction": DIRECTIONS,
+    "attribute": ATTRIBUTES,
+}
+"""The slots whose word is looked up as its value."""
+
+
 def word_slot(name: str, value: str) -> dict[str, Any]:
-    if name == "relation":
-        return {"relation": dict(PLACES)[value]}
-    if name == "region":
-        return {"region": REGIONS[value]}
-    if name == "direction":
-        return {"direction": DIRECTIONS[value]}
+    if name in WORD_VALUES:
+        return {name: WORD_VALUES[name][value]}
     number = float(value) if value[0].isdigit() else NUMBERS.get(value, 1.0)
     if name == "scene_number":
         digits = value.lstrip("s")

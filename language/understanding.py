@@ -115,7 +115,7 @@ def complete(request: Request) -> bool:
 
 REQUEST_SLOTS = frozenset(
     {"name", "other", "new_name", "object", "relation", "landmark", "action", "scene_number",
-     "direction", "distance_cm", "missing", "region"}
+     "direction", "distance_cm", "missing", "region", "attribute"}
 )  # fmt: skip
 
 
@@ -184,6 +184,21 @@ def about_what_exists(
     ):  # "where is Rome"
         return Request("out_of_domain", confidence=request.confidence)
     return request
+
+
+def about_an_attribute(request: Request) -> Request:
+    """A question about one property of an object ("how tall is the vase?", "what colour is
+    the book?") is none of the language's requests (they are about scenes, and where objects
+    are); the object and the property are kept, so that the dialogue can answer what the robot
+    perceives (a size, from the box) and say plainly what it cannot (a colour)."""
+    if request.attribute is None or request.intent != "describe":
+        return request
+    return Request(
+        "out_of_domain",
+        object=request.object,
+        attribute=request.attribute,
+        confidence=request.confidence,
+    )
 
 
 def bare_name(typed: str) -> str:

@@ -169,6 +169,15 @@ def test_the_left_right_and_middle_book_of_three() -> None:
     assert degrees(middle) == pytest.approx([0.5], abs=EXACT)
 
 
+def test_the_one_between_the_others_of_its_kind_is_the_middle_one() -> None:
+    """No landmark of its own: "the book between the other two" is B between A and C, at
+    min(Book .9, right(A, B) .795167, Left(C, B) .5) = .5, as "the middle book"."""
+    for said in ("the book between the other two", "the book in between the others"):
+        found = resolve(three_books(), said)
+        assert ids(found) == ["B"]
+        assert degrees(found) == pytest.approx([0.5], abs=EXACT)
+
+
 def test_two_candidates_level_on_the_side_make_the_phrase_ambiguous() -> None:
     """K1 (-.3, .3) and K2 (-.3, .6): neither is left of the other, P = .5 both ways; K3 at
     (.3, .45) is right of both (K1 - K3 = (-.6, -.15), 14.04 degrees off: Left(K3, K1) =
@@ -357,14 +366,15 @@ def test_a_pronoun_can_be_a_landmark() -> None:
 # -- regions and yes/no checks ---------------------------------------------------------------
 def test_regions_of_s2() -> None:
     """Centres across -.30, 0, .30 (centre 0, half-width .30); along .40, .38, .42 (centre
-    .40, half-width .02); scale .30. Left: B (0 + .30) / .30 = 1. Front: C (.40 - .38) / .30 =
-    .0667. Middle: C 1 - max(0, .02) / .30 = .9333; B and D 1 - .30 / .30 = 0."""
+    .40, half-width .02); scale .30, so a side's edge is .30 / 4 = .075 wide. Left: B (0 +
+    .30) / .075 -> 1. Front: C (.40 - .38) / .075 = .2667. Middle: C 1 - max(0, .02) / .30 =
+    .9333; B and D 1 - .30 / .30 = 0."""
     world = s2()
     assert resolve_region(world, "left") == (("B", 1.0),)
     assert resolve_region(world, "right") == (("D", 1.0),)
     ((front, degree),) = resolve_region(world, "front")
     assert front == "C"
-    assert degree == pytest.approx(0.02 / 0.3)
+    assert degree == pytest.approx(0.02 / 0.075)
     ((middle, degree),) = resolve_region(world, "middle")
     assert middle == "C"
     assert degree == pytest.approx(1 - 0.02 / 0.3)
@@ -374,14 +384,23 @@ def test_regions_of_s2() -> None:
 
 def test_regions_of_three_books() -> None:
     """Across -.30, 0, .10: centre -.10, half-width .20; along .40, .50, .40: centre .45,
-    half-width .05; scale .20. Right: C (.10 + .10) / .20 = 1, B .10 / .20 = .5. Front: A and
-    C (.45 - .40) / .20 = .25. Middle: B 1 - max(.10, .05) / .20 = .5."""
+    half-width .05; scale .20, edge .05. Right: C (.10 + .10) / .05 and B .10 / .05, both
+    past the edge: 1. Front: A and C (.45 - .40) / .05 = 1. Middle: B 1 - max(.10, .05) /
+    .20 = .5."""
     world = three_books()
     right = resolve_region(world, "right")
-    assert [i for i, _ in right] == ["C", "B"]
-    assert [d for _, d in right] == pytest.approx([1.0, 0.5])
-    assert [d for _, d in resolve_region(world, "front")] == pytest.approx([0.25, 0.25])
+    assert {i for i, _ in right} == {"C", "B"}
+    assert [d for _, d in right] == pytest.approx([1.0, 1.0])
+    assert [d for _, d in resolve_region(world, "front")] == pytest.approx([1.0, 1.0])
     assert [(i, round(d, 9)) for i, d in resolve_region(world, "middle")] == [("B", 0.5)]
+
+
+def test_a_side_is_a_half_of_the_table_not_a_gradient_to_its_end() -> None:
+    """Cups across -.3, -.1, .1, .3: centre 0, half-width .30, edge .075. The second cup
+    from the left (-.1) is on the left side fully (.10 / .075 > 1), as the first is, though
+    only the first is the leftmost."""
+    left = dict(resolve_region(four_cups(), "left"))
+    assert left == pytest.approx({"c1": 1.0, "c2": 1.0})
 
 
 def test_relation_holds_for_yes_no_questions() -> None:
