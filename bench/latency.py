@@ -60,7 +60,9 @@ TERMINAL_PROMPT_TARGET_S = 0.5
 """On a real terminal the first prompt should show within this (issue: people noticed 1 s)."""
 
 
-def run(*, scenes: int = 1000) -> dict[str, Any]:
+def run(
+    *, scenes: int = 1000, rounds: int = ROUNDS, crowded_objects: int = CROWDED_OBJECTS
+) -> dict[str, Any]:
     memory = SceneMemory.open(IN_MEMORY)
     memory.learn_many(
         (f"s{i}", s) for i, s in enumerate(workload.scenes(scenes, kind="typical", seed=5))
@@ -70,7 +72,7 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
         manager.handle(f"show scene {k}")
         manager.handle(f"this is Scene{k}")
     by_intent: dict[str, list[float]] = defaultdict(list)
-    for round_ in range(ROUNDS):
+    for round_ in range(rounds):
         manager.handle(f"show scene {round_ % 3 + 1}")
         for utterance in UTTERANCES:
             turn = manager.handle(utterance)
@@ -92,7 +94,7 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
         for intent, ms in sorted(by_intent.items())
     ]
     worst = max(max(ms) for ms in by_intent.values())
-    crowded = _crowded_table()
+    crowded = _crowded_table(crowded_objects)
     first_prompt, first_answer = _first_prompt_and_answer_s()
     on_terminal = _first_prompt_on_terminal_s()
     on_new_machine = _first_prompt_on_terminal_s(fresh_cache=True)
@@ -111,7 +113,7 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
         "reader to be built)"
     )
     print_table(
-        f"Table turns on {CROWDED_OBJECTS} objects from geometry (ms as each turn reports)",
+        f"Table turns on {crowded_objects} objects from geometry (ms as each turn reports)",
         ["utterance", "intent", "median", "max"],
         [[u, r["intent"], r["median_ms"], r["max_ms"]] for u, r in crowded.items()],
     )
@@ -133,9 +135,9 @@ def run(*, scenes: int = 1000) -> dict[str, Any]:
     }
 
 
-def _crowded_table() -> dict[str, dict[str, Any]]:
+def _crowded_table(objects: int) -> dict[str, dict[str, Any]]:
     manager = DialogueManager(
-        SceneMemory.open(IN_MEMORY), frame=geometry_frame(CROWDED_OBJECTS, seed=CROWDED_OBJECTS)
+        SceneMemory.open(IN_MEMORY), frame=geometry_frame(objects, seed=objects)
     )
     results = {}
     for utterance in TABLE_UTTERANCES:

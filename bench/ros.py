@@ -228,6 +228,14 @@ def _free_port() -> int:
         return int(probe.getsockname()[1])
 
 
+def run_smoke() -> dict[str, Any]:
+    """The tiniest sizes: that decoding and the end-to-end path run at all."""
+    return {
+        "decoding": run_decoding([5], scenes=10),
+        "end_to_end": run_end_to_end(seconds=0.5, count=5),
+    }
+
+
 def run(*, quick: bool = False) -> dict[str, Any]:
     sizes = [20, 100] if quick else [20, 100, 300]
     return {

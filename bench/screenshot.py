@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import io
+import json
 import os
 import socket
 import subprocess
@@ -214,7 +215,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("viewer.png"), help="the PNG to write")
     parser.add_argument("--width", type=int, default=1600)
     parser.add_argument("--height", type=int, default=1000)
+    parser.add_argument("--json", action="store_true", help="print what was seen as JSON")
+    parser.add_argument(
+        "--panels", type=Path, metavar="PNG", help="only count the error panels in a picture"
+    )
     options = parser.parse_args(argv)
+    if options.panels is not None:
+        print(json.dumps({"error_panels": error_panels(options.panels.read_bytes())}))
+        return 0
     try:
         with tempfile.TemporaryDirectory(prefix="scenechat-shot-") as scratch:
             recording = options.rrd
@@ -231,13 +239,32 @@ def main(argv: list[str] | None = None) -> int:
     except (DevToolsError, OSError) as error:
         print(f"screenshot: {error}", file=sys.stderr)
         return 2
+    if options.json:
+        print(json.dumps(_as_json(shot)))
+    else:
+        _print(shot)
+    return 1 if shot.errors else 0
+
+
+def _as_json(shot: Shot) -> dict[str, object]:
+    return {
+        "png": str(shot.png),
+        "turn": shot.turn,
+        "views": [
+            {"name": v.name, "reports": [f"{r.severity}: {r.summary}" for r in v.reports]}
+            for v in shot.views
+        ],
+        "errors": [str(problem) for problem in shot.errors],
+    }
+
+
+def _print(shot: Shot) -> None:
     print(f"{shot.png}: turn {shot.turn}")
     for view in shot.views:
         status = "; ".join(f"{r.severity}: {r.summary}" for r in view.reports) or "ok"
         print(f"  {view.name} ({view.view_class}, {view.origin or '/'}): {status}")
     for problem in shot.errors:
         print(f"  error: {problem}")
-    return 1 if shot.errors else 0
 
 
 if __name__ == "__main__":

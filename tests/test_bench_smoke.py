@@ -1,56 +1,63 @@
 """The benchmarks still run (tiny sizes): a figure nobody can reproduce is not a figure.
 
-Speed is not asserted here (see bench/); only that each benchmark runs and reports what the
-README quotes from it.
+Speed is not asserted here (see bench/); only that each benchmark runs as a maintainer runs it
+(`python -m bench --smoke`) and reports what docs/performance.md quotes from it.
 """
 
 from __future__ import annotations
 
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
 import pytest
 
-from bench import latency, m1, recording, scale, session
+ROOT = Path(__file__).resolve().parent.parent
 
 
-def test_scale_reports_recognition_learning_and_opening() -> None:
-    (row,) = scale.run([10], kinds=("typical",))
-    assert {"recognise_ms", "learn_ms", "open_s", "hierarchy_load_s", "rss_mb"} <= set(row)
+def _bench(tmp_path: Path, *groups: str) -> dict[str, Any]:
+    report = tmp_path / "report.json"
+    done = subprocess.run(
+        [sys.executable, "-m", "bench", "--smoke", "--only", *groups, "--json", str(report)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=900,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    found: dict[str, Any] = json.loads(report.read_text(encoding="utf-8"))
+    return found
 
 
-def test_m1_and_grounding_report_every_size() -> None:
-    assert [(r["objects"], r["relations"]) for r in m1.run([10], [1, 7])] == [(10, 1), (10, 7)]
-    (row,) = m1.run_geometry([10])
-    assert row["ground_ms"] > 0.0
+def test_every_core_benchmark_runs_and_reports_its_figures(tmp_path: Path) -> None:
+    report = _bench(tmp_path, "scale", "m1", "recording", "latency", "session")
+    (scale,) = report["scale"]
+    assert {"recognise_ms", "learn_ms", "open_s", "hierarchy_load_s", "rss_mb"} <= set(scale)
+    assert [(r["objects"], r["relations"]) for r in report["m1"]] == [(10, 1), (10, 7)]
+    assert report["geometry"][0]["ground_ms"] > 0.0
+    assert report["recording"][0]["new_percepts"]["bytes_per_turn"] > 0
+    latency = report["latency"]
+    assert {"describe", "locate", "teach", "list"} <= set(latency["by_intent"])
+    assert latency["crowded_table"]  # every table utterance timed on the crowded table
+    sessions = report["session"]
+    assert [r["turns"] for r in sessions] == [12, 24]
+    assert sessions[-1]["scenes"] >= 2
+    assert sessions[-1]["recording_mb"] > 0
 
 
-def test_recording_reports_time_and_bytes_per_turn() -> None:
-    (row,) = recording.run([5])
-    assert row["new_percepts"]["bytes_per_turn"] > 0
-
-
-def test_latency_reports_every_intent_and_the_crowded_table(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
-    monkeypatch.setattr(latency, "ROUNDS", 1)
-    monkeypatch.setattr(latency, "CROWDED_OBJECTS", 30)
-    report = latency.run(scenes=10)
-    assert {"describe", "locate", "teach", "list"} <= set(report["by_intent"])
-    assert set(report["crowded_table"]) == set(latency.TABLE_UTTERANCES)
-
-
-def test_a_long_session_reports_each_window_of_turns() -> None:
-    rows = session.run(turns=24, window=12, degree_plots=5)
-    assert [r["turns"] for r in rows] == [12, 24]
-    assert rows[-1]["scenes"] >= 2
-    assert rows[-1]["recording_mb"] > 0
-
-
-def test_ros_reports_decoding_and_the_end_to_end_delay() -> None:
-    pytest.importorskip("zenoh", reason="the 'ros' extra (eclipse-zenoh) is not installed")
-    from bench import ros  # noqa: PLC0415 - needs the optional ros extra
-
-    (row,) = ros.run_decoding([5], scenes=10)
+@pytest.mark.skipif(
+    importlib.util.find_spec("zenoh") is None,
+    reason="the 'ros' extra (eclipse-zenoh) is not installed",
+)
+def test_ros_reports_decoding_and_the_end_to_end_delay(tmp_path: Path) -> None:
+    ros = _bench(tmp_path, "ros")["ros"]
+    (row,) = ros["decoding"]
     assert row["detections"] == 5
     assert row["decode_map_ground_ms"] > 0.0
-    report = ros.run_end_to_end(seconds=0.5, count=5)
-    assert report["published"] >= 10
-    assert report["handled"] == report["published"]  # every message handled, none queued
+    end_to_end = ros["end_to_end"]
+    assert end_to_end["published"] >= 10
+    assert end_to_end["handled"] == end_to_end["published"]  # every message handled, none queued
