@@ -430,3 +430,25 @@ def test_each_relation_is_drawn_once_not_again_as_its_converse(tmp_path: Path) -
     assert result.returncode == 0, result.stderr
     row = entity_rows(path, paths.RELATIONS, ("Arrows3D:labels",))[0]
     assert row.values["Arrows3D:labels"] == ["right_of 1.00", "near 0.40"]  # no left_of back
+
+
+def test_review_counts_a_hierarchy_too_large_to_draw_rather_than_show_an_old_one(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Past the drawing limit the graph is cleared; `review` must say how many pairs there
+    are, not print the last graph that was drawn (it printed turn 2's one pair)."""
+    monkeypatch.setattr(turn_logging, "MAX_GRAPH_EDGES", 2)
+    path = tmp_path / "grown.rrd"
+    recorder = open_recorder(path, strict=True)
+    manager = DialogueManager(SceneMemory.open(IN_MEMORY), frame=demo_frame("S2"))
+    manager.observe(recorder)
+    for utterance in ("this is a desk", "this is a study", "this is a nook"):
+        manager.handle(utterance)  # three scenes of one example: each subsumes each other one
+    recorder.close()
+    assert recorder.failed is None
+    pairs = len(manager.memory.hierarchy)
+    assert pairs == 6  # 3 x 2 ordered pairs, each to 1
+    review = scenechat("review", str(path)).stdout
+    final = review.split("Final hierarchy (sub ⊑ sup: degree)")[1].split("\n\n")[0]
+    assert f"{pairs} pairs: too many to record them" in final
+    assert "⊑" not in final  # no pair of an older, smaller hierarchy

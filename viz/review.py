@@ -134,6 +134,11 @@ def _print_hierarchy(recording: Path) -> None:
     rows = entity_rows(recording, paths.HIERARCHY, ("GraphEdges:edges", "edge_count"))
     print("\nFinal hierarchy (sub ⊑ sup: degree)")
     edges = rows[-1].values["GraphEdges:edges"] if rows else []
+    counted = rows[-1].values.get("edge_count") if rows else None
+    count = int(counted[0]) if counted else 0
+    if not edges and count > 0:
+        print(f"  {count} pairs: too many to record them; `scenechat export` writes them all")
+        return
     degrees: list[float] = []
     if edges:
         with_degrees = entity_rows(recording, paths.HIERARCHY, ("edge_degrees",))

@@ -140,6 +140,13 @@ def _log_hierarchy(rr: Any, rec: Any, event: TurnEvent, state: RecordingState) -
                 f"{len(event.hierarchy)} hierarchy pairs: too many to draw; see `scenechat review`"
             )
             rec.log(paths.DIALOGUE, rr.TextLog(note, level="DEBUG"))
+            # the count without the edges, so that reading the recording back does not take
+            # the last graph drawn for the hierarchy of now
+            rec.log(
+                paths.HIERARCHY,
+                rr.GraphEdges([], graph_type="directed"),
+                rr.AnyValues(edge_count=len(event.hierarchy)),
+            )
         return
     edges = list(event.hierarchy.edges())
     rec.log(
