@@ -1,5 +1,6 @@
-"""Objects as people name them: the held-out object-naming set (tests/data/objects/, scored
-only, never read while working) and its development set (tests/data/objects-dev/), played
+"""Objects as people name them: the held-out object-naming sets (tests/data/objects2/, written
+in session 7, and tests/data/objects/, scored four times before it; both scored only, never
+read while working) and the development set (tests/data/objects-dev/), played
 through the dialogue as a person's turns would be (`scenechat.dialogue.held_out`): the share
 of cases where the object meant was acted on or answered about (or the robot asked when the
 words were ambiguous), by form, and the edits that changed an object not meant."""
@@ -13,7 +14,11 @@ from bench.timing import print_table
 from scenechat.dialogue.held_out import load_cases, score
 
 DATA = Path(__file__).resolve().parent.parent / "tests" / "data"
-SETS = {"objects (held out)": "objects", "objects-dev": "objects-dev"}
+SETS = {
+    "objects2 (held out, new)": "objects2",
+    "objects (held out, scored before)": "objects",
+    "objects-dev": "objects-dev",
+}
 
 
 def run() -> dict[str, Any]:

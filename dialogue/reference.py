@@ -73,10 +73,11 @@ def _kind_unclear(phrase: str, found: Resolution) -> bool:
 
 
 def _order_unsaid(phrase: str) -> bool:
-    """ "remove the first one": first from which side? Counted from the left when only asked
-    about, but never acted on unsaid."""
+    """ "remove the first one": the first of what, from which side? Counted from the left
+    when only asked about, never acted on unsaid; "the third book" names its row."""
     parsed = parse_object_phrase(phrase)
-    return parsed.ordinal is not None and not _SIDE_SAID.search(phrase)
+    unsaid = parsed.ordinal is not None and not _SIDE_SAID.search(phrase)
+    return unsaid and parsed.head is None  # "the third book" is counted from the left
 
 
 _SIDE_SAID = re.compile(r"\b(?:left|right|front|back|rear|top|bottom)", re.IGNORECASE)

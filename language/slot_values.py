@@ -95,7 +95,8 @@ SLOT_PATTERNS: Mapping[str, str] = {
     "relation": _alternatives([p for p, _ in PLACES]),
     "region": _alternatives(list(REGIONS)),
     "attribute": _alternatives(list(ATTRIBUTES)),
-    "direction": _alternatives(list(DIRECTIONS)),
+    "direction": "(?<!from )(?<!from the )(?:" + _alternatives(list(DIRECTIONS)) + ")",
+    # "the third book from the left to the front": "left" is where it is counted from
     "scene_number": r"s?[123]|one|two|three|first|second|third",
     "distance_cm": _NUMBER,
     "distance_m": _NUMBER,
