@@ -183,12 +183,14 @@ class DialogueManager:
         synonyms: Mapping[str, str] = DEFAULT_SYNONYMS,
         first_frame: Callable[[], Frame] | None = None,
         reader: Reader | None = None,
+        voice: str | None = None,
     ) -> None:
         """`feed`, when given, is asked before every turn for newer percepts (a stream);
         `synonyms` maps the words people say to type names (mug -> Cup); `first_frame`, for a
         live source that has sent nothing yet, waits for its first frame before an utterance
         that needs percepts (or raises a ScenechatError that becomes the turn's error);
-        `reader` reads the utterances (the package's one by default)."""
+        `reader` reads the utterances (the package's one by default); `voice` names whose
+        conversation this is, on every turn (one manager per voice shares the memory)."""
         self._first_frame = first_frame
         world = ground(frame if frame is not None else demo_frame())
         self.context = Context(
@@ -202,6 +204,7 @@ class DialogueManager:
         self.memory = memory
         self.finished = False
         self._feed = feed
+        self.voice = voice
         self._observers: list[Observer] = []
         self._notified_version = -1  # observers are first told everything
 
@@ -240,7 +243,7 @@ class DialogueManager:
         except Exception as error:  # noqa: BLE001 - a bug of ours must not end the conversation
             turn = self._internal_error(utterance, error)
         self.finished = self.finished or turn.intent == "quit"
-        turn = replace(turn, ms=(time.perf_counter() - started) * 1000.0)
+        turn = replace(turn, ms=(time.perf_counter() - started) * 1000.0, voice=self.voice)
         self._notify(turn)
         return turn
 

@@ -71,6 +71,8 @@ class Turn:
     """How the utterance was read: intent, confidence and slots (INTERFACES' `understood`)."""
     internal: bool = False
     """An `error` turn caused by a bug of ours, not by what was said or given."""
+    voice: str | None = None
+    """Whose speech it answered (a ROS4HRI voice id, `serve --hri`); None for one speaker."""
 
     def to_json(self) -> dict[str, Any]:
         """The JSON object of this turn: required keys always, optional ones when they apply."""
@@ -100,6 +102,8 @@ class Turn:
             data["internal"] = True
         if self.understood is not None:
             data["understood"] = dict(self.understood)
+        if self.voice is not None:
+            data["voice"] = self.voice
         data["ms"] = self.ms
         return data
 

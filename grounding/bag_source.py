@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -20,9 +20,9 @@ from scenechat.grounding.detections import MappedFrame, frame_from_detections
 from scenechat.grounding.errors import FrameError, MiddlewareError
 from scenechat.grounding.frame import Frame
 from scenechat.grounding.newest import NewestFrame
+from scenechat.grounding.skip_log import Reporter, SkipLog
 
 BAG_SUFFIXES = (".mcap", ".db3")
-Reporter = Callable[[str], None]
 
 
 def is_bag(path: Path) -> bool:
@@ -109,14 +109,16 @@ class BagReplay:
     ) -> None:
         self.name = str(path)
         self.slot = NewestFrame()
-        self.skipped = 0
+        self.log = SkipLog(report)
         self._messages = read_detections(path, topic=topic)
         self._synonyms = dict(synonyms)
-        self._report = report
-        self._said: set[str] = set()
         self._stopped = threading.Event()
         self._thread = threading.Thread(target=self._run, name="scenechat-bag", daemon=True)
         self._thread.start()
+
+    @property
+    def skipped(self) -> int:
+        return self.log.skipped
 
     def latest(self) -> Frame | None:
         return self.slot.take()
@@ -139,15 +141,8 @@ class BagReplay:
             try:
                 mapped = decode_frame(message, source=source, synonyms=self._synonyms)
             except FrameError as error:
-                self.skipped += 1
-                text = str(error).replace(f"#{index}", "", 1)
-                self._say(f"{text}; skipped, the percepts stay as they were")
+                self.log.skip(str(error).replace(f"#{index}", "", 1))
                 continue
             for note in mapped.notes:
-                self._say(f"{self.name}: {note}")
+                self.log.say(f"{self.name}: {note}")
             self.slot.put(mapped.frame)
-
-    def _say(self, message: str) -> None:
-        if message not in self._said:
-            self._said.add(message)
-            self._report(message)

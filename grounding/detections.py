@@ -1,8 +1,10 @@
 """ROS 2 3D detections -> a percept frame: pure functions, no transport, no clock.
 
-A `vision_msgs/msg/Detection3DArray` (decoded by ros_messages.py) becomes the JSON-shaped data
-of INTERFACES.md's percept frame, which `parse_frame` then validates like any other frame, so
-there is one validation for every source. What the mapping does:
+A `vision_msgs/msg/Detection3DArray` becomes a percept frame, built straight from the typed
+values and checked once on the way (the checks a JSON frame gets: finite numbers, degrees in
+[0, 1], unique ids, at most MAX_OBJECTS), with the same field names in its refusals. The message
+is anything with the message's fields: rosbags' decoded dataclass (Zenoh, bags) or an rclpy
+message, so both transports map through this one function. What the mapping does:
 
 - types: each hypothesis' `class_id` through the synonyms (`mug` -> Cup), else the class_id as a
   capitalised type name (`cup` -> Cup, `coffee_mug` -> CoffeeMug, `42` -> Class42); the degree is
@@ -26,7 +28,14 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from scenechat.grounding.frame import DEFAULT_SIZE_M, Frame, Vector3, parse_frame
+from scenechat.grounding.errors import FrameError
+from scenechat.grounding.frame import (
+    DEFAULT_SIZE_M,
+    MAX_OBJECTS,
+    Frame,
+    PerceivedObject,
+    Vector3,
+)
 
 OPTICAL_SUFFIXES = ("_optical_frame", "_optical")
 BODY_FRAMES = frozenset({"base_link", "base_footprint", "map", "odom", "world", "earth"})
@@ -118,7 +127,7 @@ def aligned_extents(size: Vector3, orientation_xyzw: tuple[float, float, float, 
 
 
 def frame_from_detections(
-    message: Any,  # a rosbags-decoded vision_msgs/msg/Detection3DArray
+    message: Any,  # a vision_msgs/msg/Detection3DArray: rosbags' dataclass or rclpy's message
     *,
     source: str,
     synonyms: Mapping[str, str],
@@ -133,12 +142,27 @@ def frame_from_detections(
             " a camera optical frame (*_optical_frame); read with body axes (x forward, y left,"
             " z up)"
         )
+    detections = message.detections
+    if len(detections) > MAX_OBJECTS:
+        raise FrameError(
+            f"frame {source}: objects: expected at most {MAX_OBJECTS} objects, got"
+            f" {len(detections)} detections"
+        )
     optical = convention == "optical"
-    objects = [
-        _object(detection, index, optical=optical, synonyms=synonyms, notes=notes)
-        for index, detection in enumerate(message.detections)
-    ]
-    frame = parse_frame({"objects": objects}, source=source)
+    objects: list[PerceivedObject] = []
+    seen: set[str] = set()
+    for index, detection in enumerate(detections):
+        perceived = _object(
+            detection, index, optical=optical, synonyms=synonyms, notes=notes, source=source
+        )
+        if perceived.id in seen:
+            raise FrameError(
+                f"frame {source}: objects[{index}].id: expected an id not used by another"
+                f" object, got {perceived.id!r}"
+            )
+        seen.add(perceived.id)
+        objects.append(perceived)
+    frame = Frame(objects=tuple(objects), relations=None, source=source)
     return MappedFrame(frame=frame, notes=tuple(notes))
 
 
@@ -149,11 +173,20 @@ def _object(
     optical: bool,
     synonyms: Mapping[str, str],
     notes: list[str],
-) -> dict[str, object]:
+    source: str,
+) -> PerceivedObject:
+    field = f"objects[{index}]"
     object_id = str(detection.id).strip() or f"d{index}"
     hypotheses = [
         (str(r.hypothesis.class_id), float(r.hypothesis.score)) for r in detection.results
     ]
+    degrees = type_degrees(hypotheses, synonyms)
+    for name, degree in degrees.items():
+        if not 0.0 <= degree <= 1.0:  # NaN too
+            raise FrameError(
+                f"frame {source}: {field}.types.{name}: expected a degree in [0, 1] (the"
+                f" hypothesis' score), got {degree}"
+            )
     centre = detection.bbox.center
     position = (float(centre.position.x), float(centre.position.y), float(centre.position.z))
     turn = centre.orientation
@@ -165,16 +198,29 @@ def _object(
     size = aligned_extents(size, (float(turn.x), float(turn.y), float(turn.z), float(turn.w)))
     axes = table_from_optical if optical else table_from_body
     extents = extents_from_optical if optical else extents_from_body
-    mapped: dict[str, object] = {
-        "id": object_id,
-        "types": type_degrees(hypotheses, synonyms),
-        "position": list(axes(position)),
-    }
-    if all(math.isfinite(s) for s in size) and min(size) <= 0.0:
+    in_table = _finite(axes(position), source=source, field=f"{field}.position")
+    size_m = _finite(extents(size), source=source, field=f"{field}.size")
+    if min(size_m) <= 0.0:
         notes.append(
             f"detection {index} ({object_id}) has a box of size {list(size)}; taken as the"
             f" default {list(DEFAULT_SIZE_M)} m"
         )
-    else:
-        mapped["size"] = list(extents(size))
-    return mapped
+        size_m = DEFAULT_SIZE_M
+    return PerceivedObject(
+        id=object_id,
+        types=tuple(sorted(degrees.items())),
+        position_in_table_m=in_table,
+        size_m=size_m,
+    )
+
+
+def _finite(vector: Vector3, *, source: str, field: str) -> Vector3:
+    """The vector, when every number in it is finite; else the FrameError a JSON frame gets."""
+    for axis, number in enumerate(vector):
+        if not math.isfinite(number):
+            spelled = "NaN" if math.isnan(number) else "Infinity" if number > 0 else "-Infinity"
+            raise FrameError(
+                f"frame {source}: {spelled} is not a number a frame may hold (at"
+                f" {field}[{axis}]); use a finite number"
+            )
+    return vector

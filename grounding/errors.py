@@ -21,6 +21,14 @@ class MiddlewareError(GroundingError, OSError):
     """A Zenoh endpoint or a rosbag2 bag that cannot be used; the message names it."""
 
 
+class RosNameError(GroundingError, ValueError):
+    """A topic, node or namespace name ROS 2 would refuse; the message names it and the rule."""
+
+
+class RclpyMissingError(GroundingError, LookupError):
+    """`--middleware rclpy` was asked for but no ROS 2 client library (rclpy) is importable."""
+
+
 class NoPerceptsYetError(GroundingError, LookupError):
     """No frame has come from a live source within the wait; names the topic and endpoint."""
 

@@ -1,9 +1,11 @@
-"""ROS 2 message types without a ROS installation: rosbags' type store plus vision_msgs 4.x.
+"""ROS 2 message types without a ROS installation: rosbags' type store plus vision_msgs 4.x
+and hri_msgs 2.3.x.
 
-vision_msgs is in none of rosbags' bundled stores, so its definitions are kept as `.msg` data
-files beside this module (grounding/msg) and registered from their text. The RIHS01 type hash
+Neither is in rosbags' bundled stores, so their definitions are kept as `.msg` data files
+beside this module (grounding/msg) and registered from their text. The RIHS01 type hash
 that rmw_zenoh puts in its key expressions is computed from those definitions by rosbags, so
-it matches a robot's only when the field definitions match vision_msgs 4.x exactly.
+it matches a robot's only when the field definitions match the released ones exactly (the tests
+check them against the hashes rosidl generates from the same files).
 
 rosbags is imported only here and in bag_source.py, and only when ROS percepts are asked for:
 the core install does not need it.
@@ -26,6 +28,8 @@ if TYPE_CHECKING:
 
 DETECTIONS_TYPE = "vision_msgs/msg/Detection3DArray"
 STRING_TYPE = "std_msgs/msg/String"
+IDS_LIST_TYPE = "hri_msgs/msg/IdsList"
+LIVE_SPEECH_TYPE = "hri_msgs/msg/LiveSpeech"
 VISION_MSGS = (
     "ObjectHypothesis",
     "ObjectHypothesisWithPose",
@@ -34,6 +38,8 @@ VISION_MSGS = (
     "Detection3DArray",
 )
 """In dependency order; each is `grounding/msg/<name>.msg`."""
+HRI_MSGS = ("IdsList", "LiveSpeech")
+"""ROS4HRI's (hri_msgs 2.3.x, the release for Jazzy) that `serve --hri` hears."""
 
 INSTALL_HINT = "install it with: pip install 'scenechat[ros]'"
 
@@ -52,15 +58,16 @@ def require_ros() -> None:
 
 @functools.cache
 def typestore() -> Typestore:
-    """rosbags' newest ROS 2 store with vision_msgs 4.x registered (built once)."""
+    """rosbags' newest ROS 2 store with vision_msgs 4.x and hri_msgs 2.3.x registered (once)."""
     require_ros()
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore  # noqa: PLC0415
 
     store = get_typestore(Stores.LATEST)
     folder = resources.files("scenechat.grounding") / "msg"
-    for name in VISION_MSGS:
-        text = (folder / f"{name}.msg").read_text(encoding="utf-8")
-        store.register(get_types_from_msg(text, f"vision_msgs/msg/{name}"))
+    for package, names in (("vision_msgs", VISION_MSGS), ("hri_msgs", HRI_MSGS)):
+        for name in names:
+            text = (folder / f"{name}.msg").read_text(encoding="utf-8")
+            store.register(get_types_from_msg(text, f"{package}/msg/{name}"))
     return store
 
 

@@ -24,10 +24,11 @@ from scenechat.chat import chat
 from scenechat.dialogue import ScriptResult, Turn, play
 from scenechat.errors import UsageError
 from scenechat.grounding.ros_messages import require_ros
-from scenechat.grounding.zenoh_source import DEFAULT_ENDPOINT, domain_id_from_env
+from scenechat.grounding.zenoh_source import DEFAULT_ENDPOINT
 from scenechat.memory import IN_MEMORY, SceneMemory, write_knowledge_base
 from scenechat.reasoner import ScenechatError
-from scenechat.session import LiveOptions, Percepts, Session
+from scenechat.robot_link import ZENOH, check_ros_names, open_link
+from scenechat.session import LiveLink, LiveOptions, Percepts, Session
 
 N = TypeVar("N", int, float)
 USAGE_ERROR = 2
@@ -65,9 +66,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 # -- commands ------------------------------------------------------------------------------
 def _chat(options: argparse.Namespace) -> int:
-    percepts = _percepts(options)
+    check_ros_names(options)
     speech = _terminal() if options.percepts == "-" else None
-    with percepts, Session(options, percepts) as session:
+    with (
+        open_link(options) as link,
+        _percepts(options, link) as percepts,
+        Session(options, percepts) as session,
+    ):
         return chat(
             session.manager,
             percepts=percepts.description,
@@ -79,9 +84,13 @@ def _chat(options: argparse.Namespace) -> int:
 
 
 def _run(options: argparse.Namespace) -> int:
-    percepts = _percepts(options)
+    check_ros_names(options)
     failed = 0
-    with percepts, Session(options, percepts) as session:
+    with (
+        open_link(options) as link,
+        _percepts(options, link) as percepts,
+        Session(options, percepts) as session,
+    ):
         session.ready()
         for script in options.scripts:
             result = play(
@@ -97,17 +106,28 @@ def _run(options: argparse.Namespace) -> int:
 
 def _serve(options: argparse.Namespace) -> int:
     from scenechat.serve import report_serve, serve  # noqa: PLC0415 - only this command serves
+    from scenechat.voices import Voices  # noqa: PLC0415
 
-    require_ros()
-    percepts = _percepts(options)
-    domain = options.ros_domain_id if options.ros_domain_id is not None else domain_id_from_env()
-    with percepts, Session(options, percepts) as session:
+    check_ros_names(options)
+    with (
+        open_link(options, serving=True) as link,
+        _percepts(options, link) as percepts,
+        Session(options, percepts) as session,
+    ):
+        assert link is not None
         session.ready()
+        voices = None
+        if options.hri:
+            voices = Voices(
+                session.manager,
+                conversation=session.conversation,
+                min_confidence=options.min_speech_confidence,
+                report=report_serve,
+            )
         return serve(
             session.manager,
-            endpoint=options.zenoh_connect or DEFAULT_ENDPOINT,
-            domain_id=domain,
-            form=options.ros_bridge,
+            link=link,
+            voices=voices,
             on_turn=lambda turn: _print_turn(turn, as_json=options.json),
             report=report_serve,
         )
@@ -116,13 +136,14 @@ def _serve(options: argparse.Namespace) -> int:
 ROS_OPTIONS = ("zenoh_connect", "ros_domain_id", "percepts_wait", "topic")
 
 
-def _percepts(options: argparse.Namespace) -> Percepts:
-    """The percepts of --percepts; the ROS options need the `ros` extra, and say so."""
-    if any(getattr(options, name, None) is not None for name in ROS_OPTIONS) or (
-        options.percepts or ""
-    ).startswith("ros2:"):
+def _percepts(options: argparse.Namespace, link: LiveLink | None) -> Percepts:
+    """The percepts of --percepts; over Zenoh, the ROS options need the `ros` extra."""
+    if options.middleware == ZENOH and (
+        any(getattr(options, name, None) is not None for name in ROS_OPTIONS)
+        or (options.percepts or "").startswith("ros2:")
+    ):
         require_ros()
-    return Percepts(options.percepts, LiveOptions.from_options(options))
+    return Percepts(options.percepts, LiveOptions.from_options(options), link=link)
 
 
 def _review(options: argparse.Namespace) -> int:
@@ -291,6 +312,19 @@ def _parser() -> argparse.ArgumentParser:
     ros.add_argument(
         "--topic", metavar="TOPIC", help="the detections topic of a bag that has several"
     )
+    ros.add_argument(
+        "--middleware",
+        choices=(ZENOH, "rclpy"),
+        default=ZENOH,
+        help="reach ROS 2 over Zenoh (default; no ROS installation needed) or as a node of the"
+        " environment's rclpy, over whatever RMW it uses",
+    )
+    ros.add_argument(
+        "--node-name", default="scenechat", metavar="NAME", help="the ROS 2 node's name"
+    )
+    ros.add_argument(
+        "--ros-namespace", default="/", metavar="NS", help="the ROS 2 node's namespace"
+    )
     chat_parser = commands.add_parser("chat", parents=[shared], help="talk to the robot")
     chat_parser.add_argument("--connect", metavar="URL", help="stream to a running rerun viewer")
     chat_parser.set_defaults(handler=_chat)
@@ -305,6 +339,18 @@ def _parser() -> argparse.ArgumentParser:
         choices=("rmw_zenoh", "ros2dds"),
         default="rmw_zenoh",
         help="publish answers in rmw_zenoh's key form (default) or zenoh-bridge-ros2dds's",
+    )
+    serve_parser.add_argument(
+        "--hri",
+        action="store_true",
+        help="also hear speech as ROS4HRI sends it (hri_msgs/LiveSpeech per voice)",
+    )
+    serve_parser.add_argument(
+        "--min-speech-confidence",
+        type=_degree,
+        default=0.5,
+        metavar="C",
+        help="below this, ask to hear the speech again (default 0.5)",
     )
     serve_parser.set_defaults(handler=_serve)
     review_parser = commands.add_parser("review", help="summarise a recorded session")

@@ -13,6 +13,7 @@ import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Protocol
 
 from scenechat import paths
 from scenechat.dialogue import DialogueManager
@@ -27,6 +28,8 @@ from scenechat.grounding import (
 )
 from scenechat.grounding.bag_source import BagReplay, is_bag
 from scenechat.grounding.errors import NoPerceptsYetError
+from scenechat.grounding.live_source import LiveFrameSource
+from scenechat.grounding.skip_log import Reporter
 from scenechat.grounding.zenoh_source import (
     DEFAULT_ENDPOINT,
     ZenohFrameSource,
@@ -65,9 +68,24 @@ class Session:
         self._ready = False
         self.recorder = _recorder(options)
         if self.recorder is not None:
-            if isinstance(percepts.stream, ZenohFrameSource | BagReplay):
+            if isinstance(percepts.stream, LiveFrameSource | BagReplay):
                 self.recorder.frames_dropped = percepts.frames_dropped
             self.manager.observe(self.recorder)
+        self._percepts = percepts
+
+    def conversation(self, voice: str) -> DialogueManager:
+        """Another conversation over this session's memory, percepts and recording (a voice's)."""
+        manager = DialogueManager(
+            self.memory,
+            frame=self.manager.world.frame,
+            feed=self._percepts.feed,
+            synonyms=self.manager.synonyms,
+            first_frame=self._percepts.first_frame,
+            voice=voice,
+        )
+        if self.recorder is not None:
+            manager.observe(self.recorder)
+        return manager
 
     def ready(self) -> None:
         """Start the slow background work: the language model and the recording's rerun.
@@ -132,7 +150,17 @@ class LiveOptions:
         )
 
 
-Source = FrameStream | ZenohFrameSource | BagReplay
+Source = FrameStream | LiveFrameSource | BagReplay
+
+
+class LiveLink(Protocol):
+    """A transport that can subscribe to detections (ZenohLink, RclpyNode)."""
+
+    description: str
+
+    def detections(
+        self, topic: str, *, synonyms: Mapping[str, str], report: Reporter
+    ) -> LiveFrameSource: ...
 
 
 class Percepts:
@@ -143,10 +171,16 @@ class Percepts:
     detections over Zenoh; a rosbag2 bag (folder, `.mcap` or `.db3`) is replayed at its pace.
     """
 
-    def __init__(self, option: str | None, live: LiveOptions | None = None) -> None:
+    def __init__(
+        self, option: str | None, live: LiveOptions | None = None, *, link: LiveLink | None = None
+    ) -> None:
+        """`link`, for `ros2:TOPIC`, is the transport to subscribe through (else a Zenoh
+        session of the percepts' own)."""
         self.stream: Source | None = None
         self.first_frame: Callable[[], Frame] | None = None
         self._live = live or LiveOptions()
+        self._link = link
+        self._newest: Frame | None = None
         if option is None:
             self.frame = demo_frame(DEFAULT_DEMO_SCENE)
             self.description = f"the demo table (the paper's scene {DEFAULT_DEMO_SCENE})"
@@ -184,21 +218,30 @@ class Percepts:
         if not topic.strip("/"):
             raise UsageError("--percepts ros2:TOPIC needs a topic, such as ros2:/detections")
         domain = live.ros_domain_id if live.ros_domain_id is not None else domain_id_from_env()
-        source = ZenohFrameSource(
-            topic,
-            endpoint=live.zenoh_connect,
-            domain_id=domain,
-            synonyms=live.synonyms,
-            report=report_percepts,
-        )
+        source: LiveFrameSource
+        if self._link is not None:
+            source = self._link.detections(topic, synonyms=live.synonyms, report=report_percepts)
+            where = f"{source.topic} at {source.endpoint}"
+            self.description = f"ROS 2 detections on {where}"
+        else:
+            source = ZenohFrameSource(
+                topic,
+                endpoint=live.zenoh_connect,
+                domain_id=domain,
+                synonyms=live.synonyms,
+                report=report_percepts,
+            )
+            where = f"{source.topic} at {live.zenoh_connect}"
+            self.description = f"ROS 2 detections on {where} (domain {domain})"
         self.stream = source
-        where = f"{source.topic} at {live.zenoh_connect}"
-        self.description = f"ROS 2 detections on {where} (domain {domain})"
         self.frame = Frame(objects=(), relations=None, source=source.name)
         wait_s = live.percepts_wait_s
 
         def first_frame() -> Frame:
+            if self._newest is not None:  # another conversation took it first
+                return self._newest
             if source.wait_for_first(wait_s) and (frame := source.latest()) is not None:
+                self._newest = frame
                 return frame
             raise NoPerceptsYetError(
                 f"no percepts have come from {where} in {wait_s:g} s; is the detector"
@@ -209,7 +252,22 @@ class Percepts:
 
     @property
     def feed(self) -> Callable[[], Frame | None] | None:
-        return self._take if self.stream is not None else None
+        """For one conversation: the newest frame when it has not had it yet, else None.
+        Each conversation asks for its own feed, so that several share the percepts."""
+        if self.stream is None:
+            return None
+        had: list[Frame | None] = [None]
+
+        def newer() -> Frame | None:
+            frame = self._take()
+            if frame is not None:
+                self._newest = frame
+            if self._newest is None or self._newest is had[0]:
+                return None
+            had[0] = self._newest
+            return self._newest
+
+        return newer
 
     @property
     def frames_dropped(self) -> Callable[[], int] | None:
@@ -222,7 +280,7 @@ class Percepts:
         assert stream is not None
         frame = stream.latest()
         age = stream.slot.age_s()
-        if isinstance(stream, ZenohFrameSource) and age is not None and age > STALE_AFTER_S:
+        if isinstance(stream, LiveFrameSource) and age is not None and age > STALE_AFTER_S:
             report_percepts(
                 f"the percepts are {age:.1f} s old: nothing new has come from {stream.topic} at"
                 f" {stream.endpoint}; going on with the last frame it sent"

@@ -233,7 +233,7 @@ def test_the_attachment_layout_is_what_zenoh_ext_deserialises() -> None:
     import zenoh  # noqa: PLC0415
     from zenoh.ext import Int64, UInt8, z_deserialize  # noqa: PLC0415
 
-    from scenechat.serve import rmw_attachment  # noqa: PLC0415
+    from scenechat.grounding.zenoh_node import rmw_attachment  # noqa: PLC0415
 
     gid = bytes(range(16))
     raw = rmw_attachment(41, source_timestamp_ns=1_700_000_000_123_456_789, gid=gid)

@@ -153,7 +153,7 @@ def test_serve_in_the_bridge_form_hears_and_answers_on_plain_topic_keys(tmp_path
     assert all(attachment is None for _, _, attachment in replies.samples)
     assert "I see 2 objects" in replies.samples[0][1]
     assert [json.loads(t)["intent"] for _, t, _ in turns.samples] == ["describe", "help"]
-    assert err.count("that utterance is skipped") == 1
+    assert err.count("that message is skipped") == 1
     # serve connects (percepts and topics) to the router on loopback; it never listens or scouts
     port = endpoint.rsplit(":", 1)[1]
     assert held

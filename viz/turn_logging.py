@@ -66,7 +66,8 @@ def log_turn(
     """Everything of one turn, at its index on the `turn` timeline."""
     turn = event.turn
     rec.set_time(paths.TIMELINE, sequence=turn.number)
-    rec.log(paths.DIALOGUE, rr.TextLog(f"you: {turn.user}", level="INFO"))
+    speaker = "you" if turn.voice is None else f"voice {turn.voice}"
+    rec.log(paths.DIALOGUE, rr.TextLog(f"{speaker}: {turn.user}", level="INFO"))
     level = "WARN" if turn.intent == "error" else "INFO"
     rec.log(paths.DIALOGUE, rr.TextLog(f"robot: {turn.reply}", level=level))
     rec.log(paths.TIMING, rr.Scalars(turn.ms))
