@@ -12,6 +12,9 @@ import pytest
 
 os.environ.setdefault("CI", "1")  # rerun: no analytics from tests
 os.environ["SCENECHAT_RERUN_STRICT"] = "1"  # recordings made by the tests use strict mode
+# Every ROS 2 process the tests start (and this one) discovers on loopback only: DDS would
+# otherwise announce itself by multicast on the machine's network interface.
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 
 
 @pytest.fixture(autouse=True, scope="session")

@@ -1,0 +1,143 @@
+"""`scenechat serve --middleware rclpy` among real ROS 2 nodes (rclpy, Fast DDS on loopback).
+
+This process is the robot: a detector publishing vision_msgs/Detection3DArray at 30 Hz with
+the sensor-data QoS, a planner publishing utterances, a ROS4HRI recogniser publishing voices and
+their speech, and a listener of the replies. The ROS graph is the judge of being seen.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+from pathlib import Path
+
+from tests.helpers import SCENECHAT
+from tests.rclpy_support import (
+    DOMAIN_ID,
+    String,
+    IdsList,
+    LiveSpeech,
+    RosTestNode,
+    ids,
+    ros_node,
+    speech,
+    table_message,
+    text,
+    wait_until,
+)
+
+# INTERFACES.md's scene in base_link (x forward, y left): a book ahead, a mug to its right
+BOOK_AND_CUP_RIGHT = [("B", "book", 1.0, (0.40, 0.0, 0.02)), ("D", "mug", 0.9, (0.42, -0.30, 0.02))]
+
+
+def start_serve(memory: Path, *extra: str) -> subprocess.Popen[str]:
+    process = subprocess.Popen(
+        [str(SCENECHAT), "serve", "--middleware", "rclpy", "--json", "--memory", str(memory),
+         "--no-record", "--percepts", "ros2:/detections", *extra],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    assert process.stderr is not None
+    ready = process.stderr.readline()
+    assert "serving at" in ready, ready + process.stderr.read()
+    return process
+
+
+def stop(process: subprocess.Popen[str]) -> tuple[int, str, str]:
+    process.send_signal(signal.SIGTERM)
+    out, err = process.communicate(timeout=30)
+    return process.returncode, out, err
+
+
+def seen(robot: RosTestNode, namespace: str = "/") -> bool:
+    prefix = namespace.rstrip("/")
+    return (
+        ("scenechat", namespace) in robot.nodes()
+        and robot.node.count_subscribers(f"{prefix}/scenechat/utterance") >= 1
+        and robot.node.count_subscribers("/detections") >= 1
+        and robot.topics().get(f"{prefix}/scenechat/reply") == ["std_msgs/msg/String"]
+        and robot.topics().get(f"{prefix}/scenechat/turn") == ["std_msgs/msg/String"]
+    )
+
+
+def test_every_ros2_process_of_the_tests_discovers_on_loopback_only(tmp_path: Path) -> None:
+    assert os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    with ros_node():
+        serve = start_serve(tmp_path / "memory.db")
+        try:
+            environ = Path(f"/proc/{serve.pid}/environ").read_bytes().split(b"\0")
+        finally:
+            status, _, err = stop(serve)
+    assert b"ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST" in environ
+    assert f"ROS_DOMAIN_ID={DOMAIN_ID}".encode() in environ
+    assert status == 0, err
+
+
+def test_serve_through_rclpy_is_on_the_graph_and_answers_a_real_node(tmp_path: Path) -> None:
+    with ros_node() as robot:
+        replies = robot.collect(String, "/scenechat/reply")
+        turns = robot.collect(String, "/scenechat/turn")
+        say = robot.publisher(String, "/scenechat/utterance")
+        stop_detector = robot.detector("/detections", table_message(BOOK_AND_CUP_RIGHT))
+        serve = start_serve(tmp_path / "memory.db")
+        try:
+            assert wait_until(lambda: seen(robot)), (robot.nodes(), robot.topics())
+            say.publish(text("this is tidy"))
+            assert wait_until(lambda: len(turns) == 1)
+            say.publish(text("what scene is this"))
+            assert wait_until(lambda: len(turns) == 2)
+        finally:
+            stop_detector()
+            status, out, err = stop(serve)
+        assert wait_until(lambda: ("scenechat", "/") not in robot.nodes(), 10.0)
+    assert status == 0, err
+    assert "Traceback" not in err
+    assert "learned 'tidy'" in replies[0].data
+    first, second = (json.loads(t.data) for t in turns)
+    assert (first["intent"], first["learned"]) == ("teach", "tidy")
+    assert second["matches"][0] == {"name": "tidy", "degree": 1.0}
+    assert "voice" not in first
+    assert [json.loads(line)["user"] for line in out.splitlines()] == [
+        "this is tidy",
+        "what scene is this",
+    ]
+
+
+def test_speech_as_ros4hri_sends_it_one_conversation_per_voice(tmp_path: Path) -> None:
+    namespace = "/robot1"
+    with ros_node() as robot:
+        turns = robot.collect(String, f"{namespace}/scenechat/turn")
+        replies = robot.collect(String, f"{namespace}/scenechat/reply")
+        tracked = robot.publisher(IdsList, "/humans/voices/tracked")
+        anna = robot.publisher(LiveSpeech, "/humans/voices/anna/speech")
+        ben = robot.publisher(LiveSpeech, "/humans/voices/ben/speech")
+        stop_detector = robot.detector("/detections", table_message(BOOK_AND_CUP_RIGHT))
+        serve = start_serve(tmp_path / "memory.db", "--hri", "--ros-namespace", namespace)
+        try:
+            assert wait_until(lambda: seen(robot, namespace))
+            assert wait_until(lambda: robot.node.count_subscribers("/humans/voices/tracked") >= 1)
+            tracked.publish(ids("anna", "ben"))
+            assert wait_until(
+                lambda: robot.node.count_subscribers("/humans/voices/anna/speech") >= 1
+                and robot.node.count_subscribers("/humans/voices/ben/speech") >= 1
+            )
+            anna.publish(speech(incremental="this is"))  # still being heard: not acted on
+            anna.publish(speech("this is tidy", confidence=0.9))
+            assert wait_until(lambda: len(turns) == 1)
+            ben.publish(speech("forget tidy", confidence=0.2))  # unsure: asked again
+            assert wait_until(lambda: len(turns) == 2)
+            ben.publish(speech("what scene is this", confidence=0.8))
+            assert wait_until(lambda: len(turns) == 3)
+        finally:
+            stop_detector()
+            status, _, err = stop(serve)
+    assert status == 0, err
+    taught, unsure, asked = (json.loads(t.data) for t in turns)
+    assert (taught["voice"], taught["intent"], taught["learned"]) == ("anna", "teach", "tidy")
+    assert taught["user"] == "this is tidy"
+    assert unsure["voice"] == "ben"
+    assert replies[1].data.endswith("?")
+    assert "confidence 0.20" in unsure["error"]
+    assert (asked["voice"], asked["matches"][0]["name"]) == ("ben", "tidy")  # nothing forgotten
+    assert [t["turn"] for t in (taught, asked)] == [1, 2]
