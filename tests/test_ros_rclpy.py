@@ -119,8 +119,10 @@ def test_speech_as_ros4hri_sends_it_one_conversation_per_voice(tmp_path: Path) -
             assert wait_until(lambda: robot.node.count_subscribers("/humans/voices/tracked") >= 1)
             tracked.publish(ids("anna", "ben"))
             assert wait_until(
-                lambda: robot.node.count_subscribers("/humans/voices/anna/speech") >= 1
-                and robot.node.count_subscribers("/humans/voices/ben/speech") >= 1
+                lambda: (
+                    robot.node.count_subscribers("/humans/voices/anna/speech") >= 1
+                    and robot.node.count_subscribers("/humans/voices/ben/speech") >= 1
+                )
             )
             anna.publish(speech(incremental="this is"))  # still being heard: not acted on
             anna.publish(speech("this is tidy", confidence=0.9))
