@@ -27,6 +27,7 @@ def main() -> int:
             "latency",
             "session",
             "ros",
+            "ros_rclpy",
             "understanding",
             "reader",
             "objects",
@@ -76,6 +77,10 @@ def main() -> int:
         from bench import ros  # noqa: PLC0415 - needs the optional ros extra
 
         report["ros"] = ros.run(quick=options.quick)
+    if "ros_rclpy" in groups:
+        from bench import ros_rclpy  # noqa: PLC0415 - needs ROS 2's rclpy (bash .ci/ros2-jazzy)
+
+        report["ros_rclpy"] = ros_rclpy.run(quick=options.quick)
     if "understanding" in groups:
         from bench import understanding  # noqa: PLC0415
 

@@ -125,10 +125,13 @@ class Voices:
             except RosNameError as error:
                 self._report(f"{error}; that voice is not heard")
                 continue
-            self._link.speech_in(topic, lambda message, v=voice: self._on_speech(v, message))
+            self._link.speech_in(topic, self._hearing(voice))
 
-    def _on_speech(self, voice: str, message: Any) -> None:  # hri_msgs/LiveSpeech
-        text = str(message.final).strip()
-        if not text or self._deliver is None:
-            return  # an incremental result: still being heard
-        self._deliver(Heard(text=text, voice=voice, confidence=float(message.confidence)))
+    def _hearing(self, voice: str) -> Callable[[Any], None]:
+        def on_speech(message: Any) -> None:  # hri_msgs/LiveSpeech
+            text = str(message.final).strip()
+            if not text or self._deliver is None:
+                return  # an incremental result: still being heard
+            self._deliver(Heard(text=text, voice=voice, confidence=float(message.confidence)))
+
+        return on_speech

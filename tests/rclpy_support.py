@@ -39,6 +39,8 @@ from vision_msgs.msg import (  # noqa: E402
     ObjectHypothesisWithPose,
 )
 
+__all__ = ["IdsList", "LiveSpeech", "String"]
+
 DOMAIN_ID = str(random.Random(os.getpid()).randint(20, 200))
 os.environ["ROS_DOMAIN_ID"] = DOMAIN_ID  # this process and every scenechat it starts
 
@@ -79,7 +81,8 @@ class RosTestNode:
     def detector(self, topic: str, message: Any, *, rate_hz: float = 30.0) -> Callable[[], None]:
         publisher = self.publisher(Detection3DArray, topic, qos_profile_sensor_data)
         timer = self.node.create_timer(1.0 / rate_hz, lambda: publisher.publish(message))
-        return timer.cancel
+        cancel: Callable[[], None] = timer.cancel
+        return cancel
 
     def topics(self) -> dict[str, list[str]]:
         return dict(self.node.get_topic_names_and_types())

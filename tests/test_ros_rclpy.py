@@ -16,10 +16,10 @@ from pathlib import Path
 from tests.helpers import SCENECHAT
 from tests.rclpy_support import (
     DOMAIN_ID,
-    String,
     IdsList,
     LiveSpeech,
     RosTestNode,
+    String,
     ids,
     ros_node,
     speech,
