@@ -1,9 +1,9 @@
 """ROS 2 through rclpy over Fast DDS on loopback (ROS 2 Jazzy's wheels): the issue's two goals.
 
-1. Detections: a node of this process publishes 100 detections (vision_msgs, sensor-data QoS)
-   at 30 Hz to scenechat's RclpyNode (another rclpy context, so the samples go through Fast DDS
-   on loopback, not intra-process) while a DialogueManager takes a turn every 100 ms.
-   Measured: the callback's mapping and validation per message, grounding of each frame,
+1. Detections: a detector process (bench/rclpy_detector.py) publishes 100 detections (sensor
+   QoS) at 30 Hz, through Fast DDS on loopback, to a subscription as RclpyNode.detections makes
+   it, while a DialogueManager takes a turn every 100 ms.
+   Measured: the callback's decoding, mapping and validation per message, grounding a frame,
    publish -> frame in the slot, and whether every message was handled (no backlog).
    Goal: decoded and grounded <= 5 ms each, no backlog.
 2. Utterance -> reply: `scenechat serve --middleware rclpy` (a process of its own) with 1,000
@@ -18,6 +18,7 @@ import os
 import random
 import signal
 import statistics
+import struct
 import subprocess
 import sys
 import tempfile
@@ -31,7 +32,6 @@ from bench.timing import percentile
 from scenechat.dialogue import DialogueManager
 from scenechat.grounding import DEFAULT_SYNONYMS, Frame, ground
 from scenechat.grounding.live_source import LiveFrameSource
-from scenechat.grounding.newest import NewestFrame
 from scenechat.memory import IN_MEMORY, SceneMemory
 
 RATE_HZ = 30.0
@@ -42,45 +42,31 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(random.Random(os.getpid()).randint(20, 200)))
 
 
-def _detections(count: int, *, seed: int) -> Any:
-    from vision_msgs.msg import (  # noqa: PLC0415
-        Detection3D,
-        Detection3DArray,
-        ObjectHypothesis,
-        ObjectHypothesisWithPose,
-    )
-
-    rng = random.Random(seed)
-    message = Detection3DArray()
-    message.header.frame_id = "base_link"
-    for i in range(count):
-        detection = Detection3D(id=f"o{i}")
-        hypothesis = ObjectHypothesisWithPose()
-        hypothesis.hypothesis = ObjectHypothesis(
-            class_id=f"type{rng.randrange(10)}", score=rng.uniform(0.3, 1.0)
-        )
-        detection.results = [hypothesis]
-        centre = detection.bbox.center
-        centre.position.x, centre.position.y, centre.position.z = (
-            rng.uniform(0.2, 2.2), rng.uniform(-1, 1), 0.05,
-        )  # fmt: skip
-        centre.orientation.w = 1.0
-        detection.bbox.size.x = detection.bbox.size.y = detection.bbox.size.z = 0.1
-        message.detections.append(detection)
-    return message
+def _start_detector(count: int, *, seconds: float) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "bench.rclpy_detector", "--count", str(count),
+         "--seconds", str(seconds), "--rate-hz", str(RATE_HZ)],
+        stdout=subprocess.PIPE, text=True,
+    )  # fmt: skip
 
 
-class _Publisher:
-    """A node of its own context, spun on a thread."""
+def _stamp_ns(raw: bytes) -> int:
+    """The header stamp of a little-endian CDR Detection3DArray (sec int32, nanosec uint32)."""
+    sec, nanosec = struct.unpack_from("<iI", raw, 4)
+    return int(sec) * 1_000_000_000 + int(nanosec)
 
-    def __init__(self) -> None:
+
+class _Node:
+    """An rclpy node of its own context, spun on a thread."""
+
+    def __init__(self, name: str) -> None:
         import rclpy  # noqa: PLC0415
         from rclpy.executors import SingleThreadedExecutor  # noqa: PLC0415
 
         self.rclpy = rclpy
         self.context = rclpy.context.Context()
         rclpy.init(context=self.context)
-        self.node = rclpy.create_node("bench_robot", context=self.context)
+        self.node = rclpy.create_node(name, context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self._spin, daemon=True)
@@ -99,102 +85,69 @@ class _Publisher:
         self.thread.join(2.0)
 
 
-class _TimedSlot(NewestFrame):
-    def __init__(self) -> None:
-        super().__init__()
-        self.arrived_ns: dict[int, int] = {}
-
-    def put(self, frame: Frame) -> None:
-        self.arrived_ns[int(frame.source.rsplit(" ", 1)[1])] = time.time_ns()
-        super().put(frame)
-
-
 def run_detections(*, seconds: float, count: int = 100) -> dict[str, Any]:
+    """scenechat's subscription as RclpyNode.detections makes it (CDR decoded by rosbags), with
+    the callback timed; the detector is a process of its own, as on a robot."""
     from rclpy.qos import qos_profile_sensor_data  # noqa: PLC0415
     from vision_msgs.msg import Detection3DArray  # noqa: PLC0415
 
-    from scenechat.rclpy_node import RclpyNode  # noqa: PLC0415
-
-    robot = _Publisher()
-    scenechat = RclpyNode(name="scenechat_bench")
-    # the subscription RclpyNode.detections makes, with the callback timed
+    scenechat = _Node("scenechat_bench")
     source = LiveFrameSource(
         "/detections", endpoint="rclpy", synonyms=DEFAULT_SYNONYMS, report=lambda _: None
     )
-    slot = _TimedSlot()
-    source.slot = slot
     handled_ms: list[float] = []
-    take = source.take_message
+    delays_ms: list[float] = []
 
-    def timed(message: Any) -> None:
+    def timed(raw: bytes) -> None:
         started = time.perf_counter()
-        take(message)
+        source.take_cdr(raw)
         handled_ms.append((time.perf_counter() - started) * 1000.0)
+        delays_ms.append((time.time_ns() - _stamp_ns(raw)) / 1e6)
 
     scenechat.node.create_subscription(
-        Detection3DArray, "/detections", timed, qos_profile_sensor_data
+        Detection3DArray, "/detections", timed, qos_profile_sensor_data, raw=True
     )
-    publisher = robot.node.create_publisher(
-        Detection3DArray, "/detections", qos_profile_sensor_data
-    )
-    while publisher.get_subscription_count() < 1:
-        time.sleep(0.01)
-    time.sleep(0.5)  # discovery settles both ways
-    payloads = [_detections(count, seed=k) for k in range(8)]
-    published_ns: list[int] = []
-    stop = threading.Event()
-
-    def detector() -> None:
-        next_at = time.monotonic()
-        while not stop.is_set():
-            published_ns.append(time.time_ns())
-            publisher.publish(payloads[len(published_ns) % len(payloads)])
-            next_at += 1.0 / RATE_HZ
-            stop.wait(max(0.0, next_at - time.monotonic()))
-
+    detector = _start_detector(count, seconds=seconds + 1.0)
+    assert detector.stdout is not None
+    detector.stdout.readline()  # matched
     manager = DialogueManager(SceneMemory.open(IN_MEMORY), feed=source.latest)
-    thread = threading.Thread(target=detector, daemon=True)
-    thread.start()
     frames: list[Frame] = []
     ended = time.monotonic() + seconds
     while time.monotonic() < ended:
         time.sleep(TURN_EVERY_S)
         manager.handle("what do you see?")
         frames.append(manager.world.frame)
-    stop.set()
-    thread.join(1.0)
+    out, _ = detector.communicate(timeout=30)
+    published = int(out.split()[-1])
     time.sleep(0.3)
+    scenechat.close()
     ground_ms = []
-    for frame in frames[:20]:
+    for frame in frames[-20:]:
         started = time.perf_counter()
         ground(frame)
         ground_ms.append((time.perf_counter() - started) * 1000.0)
-    delays = [
-        (slot.arrived_ns[n] - published_ns[n - 1]) / 1e6
-        for n in sorted(slot.arrived_ns)
-        if n - 1 < len(published_ns)
-    ]
-    scenechat.close()
-    robot.close()
     per_message = statistics.median(handled_ms) + statistics.median(ground_ms)
+    third = max(1, len(delays_ms) // 3)
     return {
         "detections": count,
         "rate_hz": RATE_HZ,
-        "published": len(published_ns),
-        "handled": slot.delivered,
-        "map_validate_ms": {
+        "published": published,
+        "handled": len(handled_ms),
+        "decode_map_validate_ms": {
             "median": statistics.median(handled_ms),
             "p95": percentile(handled_ms, 0.95),
         },
         "ground_ms_median": statistics.median(ground_ms),
         "decoded_and_grounded_ms": per_message,
         "publish_to_slot_ms": {
-            "median": statistics.median(delays),
-            "p95": percentile(delays, 0.95),
-            "max": max(delays),
+            "median": statistics.median(delays_ms),
+            "p95": percentile(delays_ms, 0.95),
+            "max": max(delays_ms),
         },
-        "no_backlog": slot.delivered == len(published_ns)
-        and percentile(delays, 0.95) < 1000.0 / RATE_HZ,
+        # every message handled, and the delay does not grow with time
+        "no_backlog": len(handled_ms) >= published - 1
+        and statistics.median(delays_ms[-third:])
+        <= statistics.median(delays_ms[:third]) + 1000.0 / RATE_HZ,
         "goal_met": per_message <= GOAL_GROUND_MS,
     }
 
@@ -202,7 +155,7 @@ def run_detections(*, seconds: float, count: int = 100) -> dict[str, Any]:
 def run_replies(*, utterances: int, scenes: int) -> dict[str, Any]:
     from std_msgs.msg import String  # noqa: PLC0415
 
-    robot = _Publisher()
+    robot = _Node("bench_planner")
     folder = Path(tempfile.mkdtemp(prefix="scenechat-bench-"))
     memory_path = folder / "memory.db"
     memory = SceneMemory.open(str(memory_path))
@@ -210,12 +163,7 @@ def run_replies(*, utterances: int, scenes: int) -> dict[str, Any]:
         (f"s{i}", s) for i, s in enumerate(workload.scenes(scenes, kind="typical", seed=5))
     )
     memory.close()
-    from rclpy.qos import qos_profile_sensor_data  # noqa: PLC0415
-    from vision_msgs.msg import Detection3DArray  # noqa: PLC0415
-
-    table = robot.node.create_publisher(Detection3DArray, "/detections", qos_profile_sensor_data)
-    table_message = _detections(6, seed=1)
-    timer = robot.node.create_timer(1.0 / RATE_HZ, lambda: table.publish(table_message))
+    detector = _start_detector(6, seconds=3600.0)
     got: list[int] = []
     robot.node.create_subscription(
         String, "/scenechat/reply", lambda _: got.append(time.time_ns()), 10
@@ -243,7 +191,8 @@ def run_replies(*, utterances: int, scenes: int) -> dict[str, Any]:
             delays_ms.append((got[before] - sent) / 1e6)
     serve.send_signal(signal.SIGTERM)
     serve.communicate(timeout=30)
-    timer.cancel()
+    detector.terminate()
+    detector.communicate(timeout=30)
     robot.close()
     p95 = percentile(delays_ms, 0.95)
     return {
@@ -265,8 +214,10 @@ def run(*, quick: bool = False) -> dict[str, Any]:
     print(
         f"\nThrough rclpy over Fast DDS on loopback, {d['detections']} detections at"
         f" {RATE_HZ:g} Hz for the detections run:\n"
-        f"  map+validate in the callback: median {d['map_validate_ms']['median']:.2f} ms,"
-        f" p95 {d['map_validate_ms']['p95']:.2f}; ground: median {d['ground_ms_median']:.2f} ms;"
+        f"  decode+map+validate in the callback: median"
+        f" {d['decode_map_validate_ms']['median']:.2f} ms,"
+        f" p95 {d['decode_map_validate_ms']['p95']:.2f};"
+        f" ground: median {d['ground_ms_median']:.2f} ms;"
         f" decoded and grounded: {d['decoded_and_grounded_ms']:.2f} ms"
         f" (goal <= {GOAL_GROUND_MS:g})\n"
         f"  publish -> frame ready: median {d['publish_to_slot_ms']['median']:.2f} ms,"

@@ -18,8 +18,9 @@ import threading
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from scenechat.grounding.errors import RclpyMissingError
+from scenechat.grounding.errors import RclpyMissingError, RosExtraMissingError
 from scenechat.grounding.live_source import LiveFrameSource
+from scenechat.grounding.ros_messages import require_ros
 from scenechat.grounding.ros_names import resolve
 from scenechat.grounding.skip_log import Reporter
 
@@ -58,6 +59,14 @@ def message_type(package: str, name: str) -> Any:
             " source its setup"
         ) from None
     return getattr(module, name)
+
+
+def _has_rosbags() -> bool:
+    try:
+        require_ros()
+    except RosExtraMissingError:
+        return False
+    return True
 
 
 class RclpyNode:
@@ -100,14 +109,26 @@ class RclpyNode:
         self, topic: str, *, synonyms: Mapping[str, str], report: Reporter
     ) -> LiveFrameSource:
         """Frames from `topic`, subscribed with the sensor-data QoS (best effort, which
-        hears reliable and best-effort detectors alike)."""
+        hears reliable and best-effort detectors alike).
+
+        With the `ros` extra installed, the subscription takes the CDR bytes and rosbags
+        decodes them, as over Zenoh: for 100 detections that is about four times faster than
+        rclpy's own deserialisation into Python objects (bench/ros_rclpy.py). Without it,
+        rclpy's typed messages go through the same mapping."""
         from rclpy.qos import qos_profile_sensor_data  # noqa: PLC0415
 
         kind = message_type("vision_msgs", "Detection3DArray")
         topic = self.resolve(topic)
         rmw = self._rclpy.get_rmw_implementation_identifier()
         source = LiveFrameSource(topic, endpoint=f"rclpy ({rmw})", synonyms=synonyms, report=report)
-        self._node.create_subscription(kind, topic, source.take_message, qos_profile_sensor_data)
+        raw = _has_rosbags()
+        self._node.create_subscription(
+            kind,
+            topic,
+            source.take_cdr if raw else source.take_message,
+            qos_profile_sensor_data,
+            raw=raw,
+        )
         return source
 
     def strings_in(self, topic: str, on_text: Callable[[str], None]) -> None:

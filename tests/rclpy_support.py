@@ -39,7 +39,7 @@ from vision_msgs.msg import (  # noqa: E402
     ObjectHypothesisWithPose,
 )
 
-__all__ = ["IdsList", "LiveSpeech", "String"]
+__all__ = ["Detection3DArray", "IdsList", "LiveSpeech", "String"]
 
 DOMAIN_ID = str(random.Random(os.getpid()).randint(20, 200))
 os.environ["ROS_DOMAIN_ID"] = DOMAIN_ID  # this process and every scenechat it starts

@@ -13,9 +13,11 @@ import signal
 import subprocess
 from pathlib import Path
 
-from tests.helpers import SCENECHAT
+from scenechat.grounding import ros_messages as rm
+from tests.helpers import SCENECHAT, scenechat
 from tests.rclpy_support import (
     DOMAIN_ID,
+    Detection3DArray,
     IdsList,
     LiveSpeech,
     RosTestNode,
@@ -27,6 +29,7 @@ from tests.rclpy_support import (
     text,
     wait_until,
 )
+from tests.ros_support import DETECTIONS_HASH
 
 # INTERFACES.md's scene in base_link (x forward, y left): a book ahead, a mug to its right
 BOOK_AND_CUP_RIGHT = [("B", "book", 1.0, (0.40, 0.0, 0.02)), ("D", "mug", 0.9, (0.42, -0.30, 0.02))]
@@ -143,3 +146,64 @@ def test_speech_as_ros4hri_sends_it_one_conversation_per_voice(tmp_path: Path) -
     assert "confidence 0.20" in unsure["error"]
     assert (asked["voice"], asked["matches"][0]["name"]) == ("ben", "tidy")  # nothing forgotten
     assert [t["turn"] for t in (taught, asked)] == [1, 2]
+
+
+def test_the_zenoh_paths_type_hashes_are_those_rosidl_generates() -> None:
+    # rosidl (the PyPI generators, from grounding/msg) puts its hash on the graph; the Zenoh
+    # path computes its own with rosbags from the same definitions: they must agree
+    kinds = {
+        rm.DETECTIONS_TYPE: Detection3DArray,
+        rm.LIVE_SPEECH_TYPE: LiveSpeech,
+        rm.IDS_LIST_TYPE: IdsList,
+        rm.STRING_TYPE: String,
+    }
+    with ros_node() as robot:
+        for index, kind in enumerate(kinds.values()):
+            robot.publisher(kind, f"/hash_check_{index}")
+        assert wait_until(
+            lambda: all(robot.node.get_publishers_info_by_topic(f"/hash_check_{i}")
+                        for i in range(len(kinds)))
+        )  # fmt: skip
+        hashes = {
+            typename: str(
+                robot.node.get_publishers_info_by_topic(f"/hash_check_{i}")[0].topic_type_hash
+            )
+            for i, typename in enumerate(kinds)
+        }
+    assert hashes == {typename: rm.type_hash(typename) for typename in kinds}
+    assert hashes[rm.DETECTIONS_TYPE] == DETECTIONS_HASH
+
+
+def test_run_plays_a_script_against_live_detections_through_rclpy(tmp_path: Path) -> None:
+    script = tmp_path / "tidy.dialogue"
+    script.write_text(
+        "this is tidy\n< learned 'tidy'\nwhat scene is this?\n< tidy\n", encoding="utf-8"
+    )
+    with ros_node() as robot:
+        stop_detector = robot.detector("/detections", table_message(BOOK_AND_CUP_RIGHT))
+        try:
+            result = scenechat(
+                "run", str(script), "--middleware", "rclpy", "--percepts", "ros2:/detections",
+                "--memory", str(tmp_path / "m.db"), "--no-record",
+            )  # fmt: skip
+        finally:
+            stop_detector()
+    assert result.returncode == 0, result.stderr
+    assert "2 of 2 expectations held" in result.stderr
+
+
+def test_without_rclpy_the_middleware_says_so_in_one_line_and_exits_2(tmp_path: Path) -> None:
+    # the one way to take rclpy away from this installation: a package of that name that
+    # cannot be imported, first on the path
+    hidden = tmp_path / "no-ros" / "rclpy"
+    hidden.mkdir(parents=True)
+    (hidden / "__init__.py").write_text("raise ImportError('no ROS 2 here')\n", encoding="utf-8")
+    environment = {**os.environ, "PYTHONPATH": str(hidden.parent)}
+    result = subprocess.run(
+        [str(SCENECHAT), "serve", "--middleware", "rclpy", "--no-record"],
+        capture_output=True, text=True, timeout=60, env=environment, check=False,
+    )  # fmt: skip
+    assert result.returncode == 2
+    (line,) = result.stderr.splitlines()
+    assert "rclpy" in line
+    assert "pip install 'ros-jazzy-rclpy[fastrtps]'" in line

@@ -180,3 +180,67 @@ def test_a_stop_signal_lets_the_turn_in_progress_finish_and_answer(tmp_path: Pat
     (turn,) = [json.loads(text) for _, text, _ in turns.samples]
     assert turn["intent"] == "error"
     assert "no percepts have come from /detections" in turn["error"]
+
+
+def _hri(typename: str, **fields: object) -> bytes:
+    types = rm.typestore().types
+    header = types["std_msgs/msg/Header"](
+        stamp=types["builtin_interfaces/msg/Time"](sec=0, nanosec=0), frame_id=""
+    )
+    return rm.encode(types[typename](header=header, **fields), typename)
+
+
+def hri_key(topic: str, typename: str, type_hash: str) -> str:
+    """rmw_zenoh's key for a hri_msgs topic, written out from its documented form."""
+    name = typename.rsplit("/", maxsplit=1)[-1]
+    return f"0/{topic.strip('/')}/hri_msgs::msg::dds_::{name}_/{type_hash}"
+
+
+# rosidl's hashes of hri_msgs 2.3.x, as generated from grounding/msg (build/ros2-msgs)
+IDS_LIST_HASH = "RIHS01_7e0812d1ac945c98fd3e393568d581ad0ab567f37b24eff633eab778c1bfe62d"
+LIVE_SPEECH_HASH = "RIHS01_2cfdf359eed836b1d32ac2d62e1476f2048212e7ed79a17c0a594b04c33f8783"
+TWO_CUPS = [
+    ("B", "book", 1.0, (0.40, 0.0, 0.02)),
+    ("C", "mug", 0.9, (0.42, -0.30, 0.02)),
+    ("C2", "mug", 0.9, (0.42, 0.30, 0.02)),
+]
+
+
+def test_hri_over_zenoh_a_question_asked_one_voice_is_answered_by_that_voice_only(
+    tmp_path: Path,
+) -> None:
+    def said(voice: str, final: str, confidence: float = 0.9) -> None:
+        robot.put(
+            hri_key(f"/humans/voices/{voice}/speech", "LiveSpeech", LIVE_SPEECH_HASH),
+            _hri(rm.LIVE_SPEECH_TYPE, incremental="", final=final, confidence=confidence,
+                 locale="en_GB"),
+        )  # fmt: skip
+
+    with router() as (robot, endpoint):
+        turns = Listener(robot.session, "0/scenechat/turn/*/*")
+        serve = start_serve(endpoint, tmp_path / "memory.db", "--hri")
+        detector = Detector(robot, key=rmw_key(), raw=table(TWO_CUPS), rate_hz=30.0)
+        try:
+            robot.put(
+                hri_key("/humans/voices/tracked", "IdsList", IDS_LIST_HASH),
+                _hri(rm.IDS_LIST_TYPE, ids=["anna", "ben"]),
+            )
+            said("anna", "where is the cup?")
+            assert wait_until(lambda: len(turns.samples) == 1, 30.0), serve.stderr
+            said("ben", "the second one")
+            assert wait_until(lambda: len(turns.samples) == 2, 30.0)
+            said("anna", "the second one")
+            assert wait_until(lambda: len(turns.samples) == 3, 30.0)
+            status, _, err = stop(serve, signal.SIGTERM)
+        finally:
+            detector.stop()
+            if serve.poll() is None:
+                serve.kill()
+    assert status == 0, err
+    asked, other, answered = (json.loads(text) for _, text, _ in turns.samples)
+    assert (asked["voice"], other["voice"], answered["voice"]) == ("anna", "ben", "anna")
+    assert asked["reply"].startswith("Which one do you mean")
+    assert "C2" not in other.get("objects", [])  # ben was asked nothing
+    assert answered["objects"] == ["C2"]
+    assert "left of" in answered["reply"] or "C2" in answered["reply"]
+    assert [t["turn"] for t in (asked, other, answered)] == [1, 2, 3]
