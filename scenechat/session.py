@@ -181,6 +181,9 @@ class Percepts:
         self._live = live or LiveOptions()
         self._link = link
         self._newest: Frame | None = None
+        """The newest frame any conversation's feed took (they share the percepts)."""
+        self._first: Frame | None = None
+        """The first live frame, as a conversation that waited for it took it."""
         if option is None:
             self.frame = demo_frame(DEFAULT_DEMO_SCENE)
             self.description = f"the demo table (the paper's scene {DEFAULT_DEMO_SCENE})"
@@ -238,10 +241,11 @@ class Percepts:
         wait_s = live.percepts_wait_s
 
         def first_frame() -> Frame:
-            if self._newest is not None:  # another conversation took it first
-                return self._newest
+            known = self._first or self._newest  # another conversation took it first
+            if known is not None:
+                return known
             if source.wait_for_first(wait_s) and (frame := source.latest()) is not None:
-                self._newest = frame
+                self._first = frame
                 return frame
             raise NoPerceptsYetError(
                 f"no percepts have come from {where} in {wait_s:g} s; is the detector"
@@ -256,7 +260,7 @@ class Percepts:
         Each conversation asks for its own feed, so that several share the percepts."""
         if self.stream is None:
             return None
-        had: list[Frame | None] = [None]
+        had: list[Frame | None] = [self._newest]  # a new conversation starts with the table
 
         def newer() -> Frame | None:
             frame = self._take()

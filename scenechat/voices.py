@@ -94,17 +94,15 @@ class Voices:
         return turn
 
     def _say_again(self, manager: DialogueManager, heard: Heard) -> Turn:
-        reason = (
-            f"speech confidence {heard.confidence:.2f} is below {self.min_confidence:g};"
-            " nothing was changed"
-        )
+        """The robot asks (`clarify`), and no conversation hears what it was not sure of; the
+        recogniser's confidence is in `understood`."""
         return Turn(
             number=self._turns(),
             user=heard.text,
-            intent="unknown",
+            intent="clarify",
             reply="Sorry, I did not catch that. Could you say it again?",
             ms=0.0,
-            error=reason,
+            understood={"intent": "unknown", "confidence": heard.confidence},
             voice=manager.voice,
         )
 

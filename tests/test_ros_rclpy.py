@@ -143,7 +143,7 @@ def test_speech_as_ros4hri_sends_it_one_conversation_per_voice(tmp_path: Path) -
     assert taught["user"] == "this is tidy"
     assert unsure["voice"] == "ben"
     assert replies[1].data.endswith("?")
-    assert "confidence 0.20" in unsure["error"]
+    assert (unsure["intent"], unsure["understood"]["confidence"]) == ("clarify", 0.2)
     assert (asked["voice"], asked["matches"][0]["name"]) == ("ben", "tidy")  # nothing forgotten
     assert [t["turn"] for t in (taught, asked)] == [1, 2]
 
