@@ -182,7 +182,7 @@ def test_a_stop_signal_lets_the_turn_in_progress_finish_and_answer(tmp_path: Pat
     assert "no percepts have come from /detections" in turn["error"]
 
 
-def _hri(typename: str, **fields: object) -> bytes:
+def _hri(typename: str, **fields: Any) -> bytes:
     types = rm.typestore().types
     header = types["std_msgs/msg/Header"](
         stamp=types["builtin_interfaces/msg/Time"](sec=0, nanosec=0), frame_id=""
