@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from tests.helpers import SCENECHAT, scenechat
-from tests.ros_support import DETECTIONS_HASH, STRING_HASH, router, wait_until
+from tests.ros_support import DETECTIONS_HASH, STRING_HASH, Chat, router, wait_until
 
 STRING = "std_msgs::msg::dds_::String_"
 DETECTIONS = "vision_msgs::msg::dds_::Detection3DArray_"
@@ -127,3 +127,24 @@ def test_a_failing_start_up_step_closes_what_was_opened_and_exits(tmp_path: Path
         assert wait_until(lambda: tokens(robot.session) == [], 10.0)
     assert result.returncode == 2, result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_chat_over_zenoh_is_a_node_with_its_detections_subscription(tmp_path: Path) -> None:
+    with router() as (robot, endpoint):
+        chat = Chat(
+            "--zenoh-connect", endpoint, "--percepts", "ros2:/detections", "--memory",
+            str(tmp_path / "m.db"), "--no-record",
+        )  # fmt: skip
+        try:
+            chat.turn("help")  # started and answering
+            assert wait_until(lambda: len(tokens(robot.session)) == 2, 10.0)
+            found = tokens(robot.session)
+        finally:
+            status = chat.close()
+        assert wait_until(lambda: tokens(robot.session) == [], 10.0)
+    assert status == 0
+    assert sorted((e["kind"], e.get("topic")) for e in found) == [
+        ("MS", "/detections"),
+        ("NN", None),
+    ]
+    assert {e["node"] for e in found} == {"scenechat"}
