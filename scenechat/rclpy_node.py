@@ -157,14 +157,15 @@ class RclpyNode:
         self._node.create_subscription(kind, self.resolve(topic), on_speech, 10)
 
     def close(self) -> None:
-        if self._node is not None:
-            self._node.destroy_node()
-            self._node = None
+        """Shuts the context down (the spinning thread ends), then destroys the node."""
         if self._context.ok():
             self._rclpy.shutdown(context=self._context)
         if self._thread is not None:
             self._thread.join(2.0)
             self._thread = None
+        if self._node is not None:
+            self._node.destroy_node()
+            self._node = None
 
     def _spin(self) -> None:
         try:
