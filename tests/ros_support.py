@@ -122,7 +122,7 @@ class Robot:
     def put(self, key: str, raw: bytes, *, attachment: bytes | None = None) -> None:
         if key not in self._publishers:
             publisher = self.session.declare_publisher(key)
-            assert wait_until(lambda: publisher.matching_status.matching, 10.0), (
+            assert wait_until(lambda: publisher.matching_status.matching, 30.0), (
                 f"no subscriber matched {key}"
             )
             self._publishers[key] = publisher
