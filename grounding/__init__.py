@@ -10,7 +10,9 @@ from scenechat.grounding.errors import (
     GroundingError,
     MiddlewareError,
     NoPerceptsYetError,
+    RclpyMissingError,
     RosExtraMissingError,
+    RosNameError,
 )
 from scenechat.grounding.frame import (
     DEFAULT_SIZE_M,
@@ -72,7 +74,9 @@ __all__ = [
     "Related",
     "RelationDegree",
     "Resolution",
+    "RclpyMissingError",
     "RosExtraMissingError",
+    "RosNameError",
     "demo_frame",
     "directional_degrees",
     "ground",
