@@ -38,8 +38,6 @@ RATE_HZ = 30.0
 TURN_EVERY_S = 0.1
 GOAL_GROUND_MS = 5.0
 GOAL_REPLY_P95_MS = 50.0
-os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-os.environ.setdefault("ROS_DOMAIN_ID", str(random.Random(os.getpid()).randint(20, 200)))
 
 
 def _start_detector(count: int, *, seconds: float) -> subprocess.Popen[str]:
@@ -208,6 +206,8 @@ def run_replies(*, utterances: int, scenes: int) -> dict[str, Any]:
 
 
 def run(*, quick: bool = False) -> dict[str, Any]:
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"  # for this and every child
+    os.environ.setdefault("ROS_DOMAIN_ID", str(random.Random(os.getpid()).randint(20, 200)))
     detections = run_detections(seconds=3.0 if quick else 10.0)
     replies = run_replies(utterances=50 if quick else 200, scenes=1000)
     d, r = detections, replies["utterance_to_reply_ms"]

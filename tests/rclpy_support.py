@@ -42,7 +42,9 @@ from vision_msgs.msg import (  # noqa: E402
 __all__ = ["Detection3DArray", "IdsList", "LiveSpeech", "String"]
 
 DOMAIN_ID = str(random.Random(os.getpid()).randint(20, 200))
-os.environ["ROS_DOMAIN_ID"] = DOMAIN_ID  # this process and every scenechat it starts
+"""The rclpy tests' ROS 2 domain: set (by their fixture, test_ros_rclpy.py) for this
+process's nodes and every scenechat they start, and only for them (the Zenoh tests' keys are
+in domain 0)."""
 
 
 class RosTestNode:

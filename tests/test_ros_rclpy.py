@@ -13,6 +13,8 @@ import signal
 import subprocess
 from pathlib import Path
 
+import pytest
+
 from scenechat.grounding import ros_messages as rm
 from tests.helpers import SCENECHAT, scenechat
 from tests.rclpy_support import (
@@ -30,6 +32,13 @@ from tests.rclpy_support import (
     wait_until,
 )
 from tests.ros_support import DETECTIONS_HASH
+
+
+@pytest.fixture(autouse=True)
+def own_domain(monkeypatch: pytest.MonkeyPatch) -> None:
+    """This module's ROS 2 domain, for its nodes and the scenechat processes they talk to."""
+    monkeypatch.setenv("ROS_DOMAIN_ID", DOMAIN_ID)
+
 
 # INTERFACES.md's scene in base_link (x forward, y left): a book ahead, a mug to its right
 BOOK_AND_CUP_RIGHT = [("B", "book", 1.0, (0.40, 0.0, 0.02)), ("D", "mug", 0.9, (0.42, -0.30, 0.02))]
