@@ -70,7 +70,10 @@ def main() -> int:
             message = messages[sent % len(messages)]
             now = time.time_ns()
             message.header.stamp.sec, message.header.stamp.nanosec = divmod(now, 1_000_000_000)
-            publisher.publish(message)
+            try:
+                publisher.publish(message)
+            except Exception:  # noqa: BLE001 - terminated: rclpy shut the context down
+                break
             sent += 1
             next_at += 1.0 / options.rate_hz
             time.sleep(max(0.0, next_at - time.monotonic()))

@@ -94,12 +94,14 @@ def run_detections(*, seconds: float, count: int = 100) -> dict[str, Any]:
         "/detections", endpoint="rclpy", synonyms=DEFAULT_SYNONYMS, report=lambda _: None
     )
     handled_ms: list[float] = []
+    handled_cpu_ms: list[float] = []
     delays_ms: list[float] = []
 
     def timed(raw: bytes) -> None:
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.thread_time()
         source.take_cdr(raw)
         handled_ms.append((time.perf_counter() - started) * 1000.0)
+        handled_cpu_ms.append((time.thread_time() - cpu) * 1000.0)
         delays_ms.append((time.time_ns() - _stamp_ns(raw)) / 1e6)
 
     scenechat.node.create_subscription(
@@ -119,11 +121,12 @@ def run_detections(*, seconds: float, count: int = 100) -> dict[str, Any]:
     published = int(out.split()[-1])
     time.sleep(0.3)
     scenechat.close()
-    ground_ms = []
+    ground_ms, ground_cpu_ms = [], []
     for frame in frames[-20:]:
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.thread_time()
         ground(frame)
         ground_ms.append((time.perf_counter() - started) * 1000.0)
+        ground_cpu_ms.append((time.thread_time() - cpu) * 1000.0)
     per_message = statistics.median(handled_ms) + statistics.median(ground_ms)
     third = max(1, len(delays_ms) // 3)
     return {
@@ -137,6 +140,11 @@ def run_detections(*, seconds: float, count: int = 100) -> dict[str, Any]:
         },
         "ground_ms_median": statistics.median(ground_ms),
         "decoded_and_grounded_ms": per_message,
+        # the same work in CPU time of its thread: what it costs, without the waits for a CPU
+        # that a loaded machine adds to the wall-clock figures
+        "decoded_and_grounded_cpu_ms": statistics.median(handled_cpu_ms)
+        + statistics.median(ground_cpu_ms),
+        "load_average_1min": os.getloadavg()[0],
         "publish_to_slot_ms": {
             "median": statistics.median(delays_ms),
             "p95": percentile(delays_ms, 0.95),
@@ -202,6 +210,7 @@ def run_replies(*, utterances: int, scenes: int) -> dict[str, Any]:
             "max": max(delays_ms),
         },
         "goal_met": p95 <= GOAL_REPLY_P95_MS,
+        "load_average_1min": os.getloadavg()[0],
     }
 
 
@@ -219,7 +228,8 @@ def run(*, quick: bool = False) -> dict[str, Any]:
         f" p95 {d['decode_map_validate_ms']['p95']:.2f};"
         f" ground: median {d['ground_ms_median']:.2f} ms;"
         f" decoded and grounded: {d['decoded_and_grounded_ms']:.2f} ms"
-        f" (goal <= {GOAL_GROUND_MS:g})\n"
+        f" ({d['decoded_and_grounded_cpu_ms']:.2f} ms of CPU; goal <= {GOAL_GROUND_MS:g});"
+        f" load average {d['load_average_1min']:.1f} on {os.cpu_count()} CPUs\n"
         f"  publish -> frame ready: median {d['publish_to_slot_ms']['median']:.2f} ms,"
         f" p95 {d['publish_to_slot_ms']['p95']:.2f}, max {d['publish_to_slot_ms']['max']:.2f}\n"
         f"  {d['published']} published, {d['handled']} handled; no backlog: {d['no_backlog']}\n"
