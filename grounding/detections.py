@@ -22,6 +22,7 @@ message, so both transports map through this one function. What the mapping does
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from collections.abc import Mapping, Sequence
@@ -89,6 +90,12 @@ def type_name(class_id: str, synonyms: Mapping[str, str]) -> str:
     key = class_id.strip().casefold()
     if key in synonyms:
         return synonyms[key]
+    return _capitalised(class_id)
+
+
+@functools.lru_cache(maxsize=4096)
+def _capitalised(class_id: str) -> str:
+    """A detector has a few class ids and says them 30 times a second: each is spelled once."""
     words = _WORD.findall(class_id)
     name = "".join(w[:1].upper() + w[1:] for w in words)
     if not name:
@@ -113,6 +120,8 @@ def aligned_extents(size: Vector3, orientation_xyzw: tuple[float, float, float, 
     An all-zero quaternion (a publisher that never set it) is read as no rotation.
     """
     qx, qy, qz, qw = orientation_xyzw
+    if qx == qy == qz == 0.0:  # no rotation (or none set): most detectors' boxes
+        return size
     norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
     if not math.isfinite(norm) or norm < 1e-9:
         return size
