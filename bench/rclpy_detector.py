@@ -81,7 +81,8 @@ def main() -> int:
         pass
     print(f"published {sent}", flush=True)
     node.destroy_node()
-    rclpy.shutdown()
+    if rclpy.ok():  # a SIGTERM has shut it down already
+        rclpy.shutdown()
     return 0
 
 
