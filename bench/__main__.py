@@ -75,6 +75,12 @@ def _ros(size: Size) -> Report:
     return {"ros": ros.run_smoke() if size == "smoke" else ros.run(quick=size == "quick")}
 
 
+def _ros_rclpy(size: Size) -> Report:
+    from bench import ros_rclpy  # noqa: PLC0415 - needs ROS 2's rclpy (bash .ci/ros2-jazzy)
+
+    return {"ros_rclpy": ros_rclpy.run(quick=size != "full")}
+
+
 def _understanding(_: Size) -> Report:
     from bench import understanding  # noqa: PLC0415
 
@@ -101,12 +107,13 @@ GROUPS: dict[str, Callable[[Size], Report]] = {
     "latency": _latency,
     "session": _session,
     "ros": _ros,
+    "ros_rclpy": _ros_rclpy,
     "understanding": _understanding,
     "reader": _reader,
     "objects": _objects,
 }
-DEFAULT_GROUPS = [g for g in GROUPS if g != "ros"]
-"""Every group but ros, which needs the optional extra and a free loopback port."""
+DEFAULT_GROUPS = [g for g in GROUPS if not g.startswith("ros")]
+"""Every group but the robot's, which need the optional extra or ROS 2, and loopback ports."""
 
 
 def main() -> int:

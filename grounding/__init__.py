@@ -20,7 +20,9 @@ from scenechat.grounding.errors import (
     GroundingError,
     MiddlewareError,
     NoPerceptsYetError,
+    RclpyMissingError,
     RosExtraMissingError,
+    RosNameError,
 )
 from scenechat.grounding.frame import (
     DEFAULT_SIZE_M,
@@ -32,6 +34,7 @@ from scenechat.grounding.frame import (
     parse_frame,
     parse_frame_text,
 )
+from scenechat.grounding.live_source import LiveFrameSource
 from scenechat.grounding.name_matching import (
     resemblance,
     spelling_similarity,
@@ -59,11 +62,19 @@ from scenechat.grounding.referring import (
     resolve_phrase,
 )
 from scenechat.grounding.ros_messages import require_ros
+from scenechat.grounding.ros_names import (
+    check_namespace,
+    check_node_name,
+    check_topic,
+    resolved_topic,
+)
 from scenechat.grounding.scene import GroundedScene, RelationDegree, ground
+from scenechat.grounding.skip_log import Reporter
 from scenechat.grounding.spatial import directional_degrees
 from scenechat.grounding.stream import FrameStream
 from scenechat.grounding.text_file import read_text_file
 from scenechat.grounding.vocabulary import CONVERSES, GEOMETRIC_RELATIONS, RELATION_LABELS
+from scenechat.grounding.zenoh_node import RMW_ZENOH, ZenohNode
 from scenechat.grounding.zenoh_source import (
     DEFAULT_ENDPOINT,
     ZenohFrameSource,
@@ -87,6 +98,7 @@ __all__ = [
     "PLURAL_CUT",
     "RELATION_LABELS",
     "RELATION_PHRASES",
+    "RMW_ZENOH",
     "STEP_M",
     "BagReplay",
     "EditRefusedError",
@@ -96,19 +108,27 @@ __all__ = [
     "GivenRelation",
     "GroundedScene",
     "GroundingError",
+    "LiveFrameSource",
     "Mention",
     "MiddlewareError",
     "NoPerceptsYetError",
     "ObjectPhrase",
     "PerceivedObject",
+    "RclpyMissingError",
     "Related",
     "RelationDegree",
+    "Reporter",
     "Resolution",
     "RosExtraMissingError",
+    "RosNameError",
     "ZenohFrameSource",
+    "ZenohNode",
     "added",
     "bag_frame",
     "bridge_key",
+    "check_namespace",
+    "check_node_name",
+    "check_topic",
     "demo_frame",
     "directional_degrees",
     "domain_id_from_env",
@@ -134,6 +154,7 @@ __all__ = [
     "resolve",
     "resolve_phrase",
     "resolve_region",
+    "resolved_topic",
     "rmw_zenoh_key",
     "spelling_similarity",
     "spelt_like",
