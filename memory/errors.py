@@ -27,3 +27,12 @@ class SceneNameError(MemoryStoreError, ValueError):
 
 class ExportError(MemoryStoreError, OSError):
     """The memory cannot be written out for another reasoner (an unwritable path)."""
+
+
+class MemoryConflictError(MemoryStoreError, RuntimeError):
+    """A change another robot's later change depends on (undo refuses to take it back)."""
+
+
+class MemoryUnavailableError(MemoryStoreError, ConnectionError):
+    """The memory's server cannot be reached (at start, or lost during a change that was then
+    not made)."""

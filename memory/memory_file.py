@@ -5,18 +5,24 @@ version reads: the SQLite header, the application id and the schema version are 
 through a read-only connection. An older schema is upgraded by the registered steps in one
 transaction, after a copy of the file is kept beside it.
 
-Schema (version 2):
+Schema (version 3):
     meta(key, value)                         application, schema_version, fuzziness, threshold
-    scenes(id, name, taught_at, fuzziness, forgotten)   live names unique in any case
+    scenes(id, name, taught_at, fuzziness, forgotten, robot)   live names unique in any case
     class_features(scene_id, feature, lower, upper)     the class as it stands
     examples(id, scene_id, taught_at)                   every example taught for a scene
     example_features(example_id, feature, count)
     pair_blocks(id, scene_id, sub, sup, degrees)        the hierarchy, one block per scene
-    acts(id, kind, scene_id, payload, at)    the undo log: learn, widen, forget, rename
+    acts(id, kind, scene_id, payload, at, robot)   the undo log: learn, widen, forget, rename
+    changes(id, scene_id, effect, robot, token, at)   what each commit changed, for the others
+
+`robot` is who taught the scene or made the change (`--robot`, the host name by default);
+undo takes back the newest act of this robot only. `changes` lets every open memory bring its
+view up to date by reading only the rows after the last one it saw (memory/scene_memory.py).
 
 The hierarchy is one block of packed arrays per scene (memory/pair_blocks.py), written
 whenever a scene becomes live or its class changes. Schema 1 kept one row per pair; its
-migration puts each pair in the block of the later-learned of its two scenes.
+migration puts each pair in the block of the later-learned of its two scenes; schema 2 had no
+robots (its scenes and acts migrate as taught by no one in particular, robot '') and no changes.
 """
 
 from __future__ import annotations
@@ -31,7 +37,7 @@ from scenechat.memory.errors import MemoryFileError
 from scenechat.memory.pair_blocks import write_block
 from scenechat.reasoner import DEFAULT_FUZZINESS, DEFAULT_THRESHOLD
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 Step = str | Callable[[sqlite3.Connection], None]
 APPLICATION_ID = 0x53434854  # "SCHT": marks the SQLite file as scenechat's
 IN_MEMORY = ":memory:"
@@ -44,7 +50,8 @@ CREATE TABLE scenes (
     name TEXT NOT NULL,
     taught_at TEXT NOT NULL,
     fuzziness REAL NOT NULL,
-    forgotten INTEGER NOT NULL DEFAULT 0
+    forgotten INTEGER NOT NULL DEFAULT 0,
+    robot TEXT NOT NULL DEFAULT ''
 );
 CREATE UNIQUE INDEX scenes_live_name ON scenes (name COLLATE NOCASE) WHERE forgotten = 0;
 CREATE TABLE class_features (
@@ -79,6 +86,15 @@ CREATE TABLE acts (
     kind TEXT NOT NULL,
     scene_id INTEGER NOT NULL,
     payload TEXT NOT NULL,
+    at TEXT NOT NULL,
+    robot TEXT NOT NULL DEFAULT ''
+);
+CREATE TABLE changes (
+    id INTEGER PRIMARY KEY,
+    scene_id INTEGER NOT NULL,
+    effect TEXT NOT NULL,
+    robot TEXT NOT NULL,
+    token TEXT NOT NULL,
     at TEXT NOT NULL
 );
 """
@@ -276,6 +292,18 @@ MIGRATIONS: dict[int, tuple[Step, ...]] = {
         "CREATE INDEX pair_blocks_scene ON pair_blocks (scene_id)",
         _blocks_from_rows,
         "DROP TABLE subsumptions",
+    ),
+    2: (
+        "ALTER TABLE scenes ADD COLUMN robot TEXT NOT NULL DEFAULT ''",
+        "ALTER TABLE acts ADD COLUMN robot TEXT NOT NULL DEFAULT ''",
+        """CREATE TABLE changes (
+            id INTEGER PRIMARY KEY,
+            scene_id INTEGER NOT NULL,
+            effect TEXT NOT NULL,
+            robot TEXT NOT NULL,
+            token TEXT NOT NULL,
+            at TEXT NOT NULL
+        )""",
     ),
 }
 """What takes a memory from schema version k to k + 1 (SQL, or a function of the connection),

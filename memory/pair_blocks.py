@@ -10,10 +10,10 @@ have now. Reading a million pairs this way takes a sixth of a second; one row pe
 
 from __future__ import annotations
 
-import sqlite3
-
 import numpy as np
 import numpy.typing as npt
+
+from scenechat.memory.database import Executes
 
 IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
@@ -26,7 +26,7 @@ _NEWEST_OF_LIVE = (
 
 
 def write_block(
-    connection: sqlite3.Connection,
+    connection: Executes,
     scene_id: int,
     sub: list[int],
     sup: list[int],
@@ -45,12 +45,31 @@ def write_block(
     )
 
 
-def drop_blocks(connection: sqlite3.Connection, scene_id: int) -> None:
+def drop_blocks(connection: Executes, scene_id: int) -> None:
     """A scene's blocks gone (it was forgotten: a restored scene gets a fresh block)."""
     connection.execute("DELETE FROM pair_blocks WHERE scene_id = ?", (scene_id,))
 
 
-def read_pairs(connection: sqlite3.Connection) -> tuple[IntArray, IntArray, FloatArray]:
+def newest_block(connection: Executes, scene_id: int) -> tuple[int, IntArray, IntArray, FloatArray]:
+    """(block id, sub ids, sup ids, degrees) of the scene's newest block: its pairs against
+    every scene live when its class last changed (id 0 and no pairs when it has no block)."""
+    found = connection.execute(
+        "SELECT id, sub, sup, degrees FROM pair_blocks WHERE scene_id = ? ORDER BY id DESC LIMIT 1",
+        (scene_id,),
+    ).fetchone()
+    if found is None:
+        return 0, np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64), np.empty(0)
+    block_id, *blobs = found
+    sub, sup, degrees = (bytes(blob) for blob in blobs)
+    return (
+        int(block_id),
+        np.frombuffer(sub, dtype=_IDS).astype(np.int64),
+        np.frombuffer(sup, dtype=_IDS).astype(np.int64),
+        np.frombuffer(degrees, dtype=_DEGREES).astype(np.float64),
+    )
+
+
+def read_pairs(connection: Executes) -> tuple[IntArray, IntArray, FloatArray]:
     """(sub ids, sup ids, degrees) of every pair of live scenes with a degree > 0."""
     live = [i for (i,) in connection.execute("SELECT id FROM scenes WHERE forgotten = 0")]
     newest = {scene_id: block_id for block_id, scene_id in connection.execute(_NEWEST_OF_LIVE)}
@@ -69,13 +88,13 @@ def read_pairs(connection: sqlite3.Connection) -> tuple[IntArray, IntArray, Floa
 
 
 def _newest_blocks(
-    connection: sqlite3.Connection, newest: dict[int, int]
+    connection: Executes, newest: dict[int, int]
 ) -> tuple[IntArray, IntArray, IntArray, FloatArray]:
     """The newest blocks' pairs end to end, with each pair's block owner; read one block at a
     time into arrays sized beforehand, so the blobs never all sit in memory."""
     (size_bytes,) = connection.execute(
         "SELECT coalesce(sum(length(degrees)), 0) FROM pair_blocks "
-        f"WHERE id IN (SELECT id FROM ({_NEWEST_OF_LIVE}))"
+        f"WHERE id IN (SELECT id FROM ({_NEWEST_OF_LIVE}) AS newest)"
     ).fetchone()
     count = size_bytes // _DEGREES.itemsize
     sub, sup, owners = (np.empty(count, dtype=np.int64) for _ in range(3))

@@ -7,12 +7,12 @@ hierarchy are free.
 
 from __future__ import annotations
 
-import sqlite3
 from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
+from scenechat.memory.database import Executes
 from scenechat.memory.pair_blocks import read_pairs
 
 IntArray = npt.NDArray[np.int64]
@@ -26,7 +26,7 @@ class PairBuffer:
         self._used = len(degrees)
 
     @classmethod
-    def load(cls, connection: sqlite3.Connection) -> PairBuffer:
+    def load(cls, connection: Executes) -> PairBuffer:
         """The stored hierarchy (memory/pair_blocks.py), ready to grow."""
         return cls(*read_pairs(connection))
 
@@ -51,6 +51,14 @@ class PairBuffer:
         self._sup[self._used : end] = sup
         self._degrees[self._used : end] = degrees
         self._used = end
+
+    def keep_only(self, scene_ids: IntArray) -> None:
+        """Only the pairs of two of `scene_ids` (the scenes a view knows)."""
+        sub, sup, degrees = self.view()
+        keep = np.isin(sub, scene_ids) & np.isin(sup, scene_ids)
+        if not keep.all():
+            self._sub, self._sup, self._degrees = sub[keep], sup[keep], degrees[keep]
+            self._used = len(self._degrees)
 
     def drop_involving(self, scene_id: int) -> None:
         sub, sup, degrees = self.view()

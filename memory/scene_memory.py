@@ -1,20 +1,26 @@
-"""Learned scenes, kept in SQLite so that nothing the robot says it learned is ever lost.
+"""Learned scenes, kept in a database so that nothing the robot says it learned is ever lost.
 
 Every change (learning a scene, widening it with another example, forgetting, renaming, undoing)
-is one transaction, committed with `synchronous=FULL` in WAL mode before the method returns, so
-the robot may only say "I learned" once it is on disk. Opening never writes to an existing file:
-a file that is not a scenechat memory is refused and left byte-for-byte as it was.
+is one transaction, committed before the method returns, so the robot may only say "I learned"
+once it is stored: in an SQLite file (`synchronous=FULL`, WAL) on this machine, or on a
+PostgreSQL server that several robots share (memory/store.py chooses by the location). Opening
+never writes to an existing SQLite file that is not a scenechat memory.
 
-The reasoner's view (a `ClassTable` and the sparse hierarchy) is kept in step with the file and
-updated incrementally: one class against all others per change, never the whole hierarchy.
+The reasoner's view (a `ClassTable` and the sparse hierarchy) is kept in step with the store and
+updated incrementally: one class against all others per change, never the whole hierarchy. What
+other robots (or other processes) changed is read from the store's `changes` rows after the last
+one this view saw, before every turn (`refresh`) and under the write lock before every change,
+and applied scene by scene: a scene with a new class takes its newest block of pairs, which was
+computed against every scene live at that moment.
 
-The file itself (schema, checks before opening, upgrades) is memory/memory_file.py;
-forgetting only marks a scene, so undo can bring it back, and its pairs leave the hierarchy.
+Forgetting only marks a scene, so undo can bring it back, and its pairs leave the hierarchy.
+Undo takes back this robot's own newest act, and refuses when another robot changed that scene
+after it.
 """
 
 from __future__ import annotations
 
-import sqlite3
+import socket
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -22,22 +28,13 @@ from pathlib import Path
 from typing import Any
 
 from scenechat.memory import records
-from scenechat.memory.errors import (
-    MemoryFileError,
-    MemoryInUseError,
-    SceneNameError,
-    UnknownSceneError,
-)
+from scenechat.memory.errors import MemoryConflictError, SceneNameError, UnknownSceneError
 from scenechat.memory.knowledge_view import KnowledgeView
-from scenechat.memory.memory_file import (
-    MemorySettings,
-    connect,
-    prepare,
-    read_settings,
-)
-from scenechat.memory.pair_blocks import drop_blocks, write_block
+from scenechat.memory.memory_file import MemorySettings, read_settings
+from scenechat.memory.pair_blocks import drop_blocks, newest_block, write_block
 from scenechat.memory.pair_buffer import PairBuffer
 from scenechat.memory.scene_names import checked_name
+from scenechat.memory.store import Store, open_store
 from scenechat.reasoner import (
     ClassTable,
     Hierarchy,
@@ -63,50 +60,65 @@ class Undone:
     other_name: str | None = None
 
 
+def default_robot() -> str:
+    """Who speaks to the memory when `--robot` is not given: this machine's host name."""
+    return socket.gethostname() or "robot"
+
+
 class SceneMemory:
     """The durable store of learned scenes, with the reasoner's view of them kept in step."""
 
-    def __init__(self, connection: sqlite3.Connection, *, location: str) -> None:
-        self._db = connection
-        self.location = location
-        self.stored_settings = read_settings(connection)
+    def __init__(self, store: Store, *, robot: str) -> None:
+        self._db = store
+        self.location = store.location
+        """Where the memory is, fit to show a person (a server's password masked)."""
+        self.robot = robot
+        """Who this memory's changes are recorded as made by."""
+        self.stored_settings = read_settings(store)
         self.settings = self.stored_settings
-        self._view = KnowledgeView(lambda: PairBuffer.load(connection))
-        self.upgrade_backup: Path | None = None
+        self._view = KnowledgeView(self._stored_pairs)
+        self.upgrade_backup: Path | None = store.upgrade_backup
         """Where the file was copied before this open upgraded it to the current schema."""
+        self.changes_here = 0
+        """How many changes (and undos) were made through this object."""
+        self._seen_change = 0
+        self._stale = False
         self._load()
 
     @classmethod
     def open(
-        cls, path: str | Path, *, fuzziness: float | None = None, threshold: float | None = None
+        cls,
+        path: str | Path,
+        *,
+        fuzziness: float | None = None,
+        threshold: float | None = None,
+        robot: str | None = None,
     ) -> SceneMemory:
-        """Open (or create) the memory at `path`; `:memory:` keeps nothing after the session.
+        """Open (or create) the memory at `path`: an SQLite file, `:memory:` (keeps nothing
+        after the session) or a `postgresql://` URI of a server several robots share.
 
         A new memory stores the fuzziness and threshold it is created with (defaults when not
         given). An existing memory keeps its stored values; values given here apply to this
         session only (new classes are learned with the session's fuzziness, recognition uses
-        its threshold) and `overridden()` says so, for the person to be told.
+        its threshold) and `overridden()` says so, for the person to be told. `robot` names
+        who teaches through this memory (default: the host name).
         """
         if fuzziness is not None:
             check_fuzziness(fuzziness)
         if threshold is not None:
             check_threshold(threshold)
-        location = str(path)
-        connection = connect(location)
+        defaults = MemorySettings()
+        store = open_store(
+            str(path),
+            MemorySettings(
+                defaults.fuzziness if fuzziness is None else fuzziness,
+                defaults.threshold if threshold is None else threshold,
+            ),
+        )
         try:
-            defaults = MemorySettings()
-            backup = prepare(
-                connection,
-                location,
-                MemorySettings(
-                    defaults.fuzziness if fuzziness is None else fuzziness,
-                    defaults.threshold if threshold is None else threshold,
-                ),
-            )
-            memory = cls(connection, location=location)
-            memory.upgrade_backup = backup
+            memory = cls(store, robot=robot if robot is not None else default_robot())
         except BaseException:
-            connection.close()
+            store.close()
             raise
         stored = memory.stored_settings
         memory.settings = MemorySettings(
@@ -133,7 +145,7 @@ class SceneMemory:
 
     def names(self) -> tuple[str, ...]:
         """Learned scene names, in the order they were first taught."""
-        return tuple(sorted(self._view.ids, key=self._view.ids.__getitem__))
+        return self._view.names()
 
     def resolve(self, name: str) -> str:
         """The stored spelling of `name` (names match regardless of case)."""
@@ -146,7 +158,7 @@ class SceneMemory:
         return self._view.table.scene_class(self._view.rows[self.resolve(name)])
 
     def examples(self, name: str) -> list[SceneIndividual]:
-        """Every example taught for `name`, oldest first (read from the file on demand)."""
+        """Every example taught for `name`, oldest first (read from the store on demand)."""
         scene_id = self._view.ids[self.resolve(name)]
         rows = self._db.execute(
             "SELECT e.id, f.feature, f.count FROM examples e JOIN example_features f "
@@ -157,6 +169,14 @@ class SceneMemory:
         for example_id, feature, count in rows:
             grouped.setdefault(example_id, {})[feature] = count
         return [SceneIndividual.of(counts) for counts in grouped.values()]
+
+    def taught_by(self, name: str) -> tuple[str, str]:
+        """(robot, when in ISO 8601 UTC) that first taught the scene `name`."""
+        robot, at = self._db.execute(
+            "SELECT robot, taught_at FROM scenes WHERE id = ?",
+            (self._view.ids[self.resolve(name)],),
+        ).fetchone()
+        return str(robot), str(at)
 
     @property
     def table(self) -> ClassTable:
@@ -199,13 +219,16 @@ class SceneMemory:
                 learned.append((name, example, scene_class, row, pairs))
             ids = dict(self._view.ids)
             for name, example, scene_class, _, pairs in learned:
-                ids[name] = records.insert_scene(self._db, name, fuzziness=self.settings.fuzziness)
+                ids[name] = records.insert_scene(
+                    self._db, name, fuzziness=self.settings.fuzziness, robot=self.robot
+                )
                 records.write_class(self._db, ids[name], scene_class)
                 records.insert_example(self._db, ids[name], example)
                 self._write_block(ids[name], pairs, ids)
-                records.log_act(self._db, "learn", ids[name], {})
+                self._log("learn", ids[name], {})
         self._view.admit_all([(name, ids[name], row) for name, _, _, row, _ in learned], table)
         self._view.add_pairs(new_pairs)
+        self.changes_here += len(learned)
         return [scene_class for _, _, scene_class, _, _ in learned]
 
     def widened(self, name: str, example: SceneIndividual) -> SceneClass:
@@ -226,13 +249,11 @@ class SceneMemory:
             records.write_class(self._db, scene_id, scene_class, replace=True)
             example_id = records.insert_example(self._db, scene_id, example)
             self._write_block(scene_id, pairs, self._view.ids)
-            records.log_act(
-                self._db,
-                "widen",
-                scene_id,
-                {"previous": records.triples(previous), "example": example_id},
+            self._log(
+                "widen", scene_id, {"previous": records.triples(previous), "example": example_id}
             )
         self._view.replace(stored, table, row, pairs)
+        self.changes_here += 1
         return scene_class
 
     def forget(self, name: str) -> str:
@@ -242,8 +263,9 @@ class SceneMemory:
             scene_id = self._view.ids[stored]
             self._db.execute("UPDATE scenes SET forgotten = 1 WHERE id = ?", (scene_id,))
             drop_blocks(self._db, scene_id)
-            records.log_act(self._db, "forget", scene_id, {})
+            self._log("forget", scene_id, {})
         self._view.evict(stored)
+        self.changes_here += 1
         return stored
 
     def rename(self, name: str, new_name: str) -> tuple[str, str]:
@@ -256,24 +278,36 @@ class SceneMemory:
                 raise SceneNameError(f"a scene called {taken!r} exists already")
             scene_id = self._view.ids[old]
             self._db.execute("UPDATE scenes SET name = ? WHERE id = ?", (new_name, scene_id))
-            records.log_act(self._db, "rename", scene_id, {"from": old, "to": new_name})
+            self._log("rename", scene_id, {"from": old, "to": new_name})
         self._view.relabel(old, new_name)
+        self.changes_here += 1
         return old, new_name
 
     def undo(self) -> Undone | None:
-        """Revert the last change (learn, widen, forget or rename); None when there is none."""
+        """Revert this robot's last change (learn, widen, forget or rename); None when there is
+        none. Another robot's later change to the same scene is not taken back with it: then
+        nothing changes and `MemoryConflictError` says who."""
         with self._transaction():
-            act = records.last_act(self._db)
+            act = records.last_act(self._db, robot=self.robot)
             if act is None:
                 return None
             act_id, kind, scene_id, payload = act
+            others = records.later_robots(self._db, act_id, scene_id, robot=self.robot)
+            if others:
+                raise MemoryConflictError(
+                    f"{', '.join(others)} changed that scene after my last change to it, so I "
+                    "cannot take my change back alone"
+                )
             undo = {
                 "learn": self._undo_learn,
                 "widen": self._undo_widen,
                 "forget": self._undo_forget,
                 "rename": self._undo_rename,
             }[kind]
-            return undo(act_id, scene_id, payload)
+            records.log_change(self._db, scene_id, effect=records.UNDONE[kind], robot=self.robot)
+            done = undo(act_id, scene_id, payload)
+        self.changes_here += 1
+        return done
 
     # -- undo, one act at a time -----------------------------------------------------------
     def _undo_learn(self, act_id: int, scene_id: int, _: dict[str, Any]) -> Undone:
@@ -299,6 +333,11 @@ class SceneMemory:
 
     def _undo_forget(self, act_id: int, scene_id: int, _: dict[str, Any]) -> Undone:
         (name,) = self._db.execute("SELECT name FROM scenes WHERE id = ?", (scene_id,)).fetchone()
+        if name.casefold() in self._view.spelling:
+            raise SceneNameError(
+                f"a scene called {self._view.spelling[name.casefold()]!r} exists now, so "
+                f"{name!r} cannot come back; rename that one first"
+            )
         scene_class = records.read_class(self._db, scene_id)
         table, row = self._view.table.with_class(name, scene_class)
         pairs = pairs_with(table, row)
@@ -311,71 +350,68 @@ class SceneMemory:
 
     def _undo_rename(self, act_id: int, scene_id: int, payload: dict[str, Any]) -> Undone:
         current, previous = self._view.name_of(scene_id), str(payload["from"])
+        taken = self._view.spelling.get(previous.casefold())
+        if taken is not None and taken != current:
+            raise SceneNameError(f"a scene called {taken!r} exists now; rename that one first")
         with self._transaction():
             self._db.execute("UPDATE scenes SET name = ? WHERE id = ?", (previous, scene_id))
             self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
         self._view.relabel(current, previous)
         return Undone("rename", previous, current)
 
+    # -- what the others changed -----------------------------------------------------------
     def refresh(self) -> bool:
-        """Bring the view up to date if another process changed the file; True if it did."""
-        return self._refresh_if_stale()
-
-    def _refresh_if_stale(self) -> bool:
-        if self._db.execute("PRAGMA data_version").fetchone()[0] == self._data_version:
+        """Bring the view up to date with what other robots (or processes) changed since it
+        was last; True if anything did. A lost connection (a server restarted) is made again
+        first. Cheap when nothing changed: one small query, or for SQLite a pragma."""
+        self._db.reconnect_if_lost()
+        if not self._db.may_have_changed() and not self._stale:
             return False
-        if self._db.in_transaction:
-            self._reload()
-        else:  # one read transaction, so every table is read at the same moment
-            self._db.execute("BEGIN")
-            try:
-                self._reload()
-            finally:
-                self._db.execute("COMMIT")
-        return True
+        with self._db.snapshot():
+            return self._catch_up()
 
-    def _reload(self) -> None:
-        self._load()
+    def _catch_up(self) -> bool:
+        """Apply the changes after the last one seen (inside a transaction of the caller's)."""
+        if self._stale:
+            self._load()
+            return True
+        news = records.changes_since(self._db, self._seen_change)
+        if not news.effects:
+            return False
+        self._seen_change = news.newest
+        states = records.scene_states(self._db, news.effects)
+        if not self._view.apply(news.effects, states, lambda i: newest_block(self._db, i)):
+            self._load()  # names moved in a way one pass cannot follow: read everything
+        return True
 
     # -- writing -------------------------------------------------------------------------
     @contextmanager
     def _transaction(self) -> Iterator[None]:
-        """One write transaction, holding the file's write lock, on an up-to-date view.
+        """One write transaction, excluding every other writer, on an up-to-date view.
 
-        Another process may have changed the file since we last read it: under the lock, the
-        view is brought up to date first (SQLite's data_version tells), so what is computed
-        here (names taken, hierarchy pairs) is computed against what is really stored.
-        Nested uses join the outer transaction.
+        Another robot may have changed the memory since we last read it: under the lock the
+        view is brought up to date first, so what is computed here (names taken, hierarchy
+        pairs against every live scene) is computed against what is really stored. Nested
+        uses join the outer transaction.
         """
         if self._db.in_transaction:
             yield
             return
-        with self._translated_errors(), self._locked():
-            yield
-
-    @contextmanager
-    def _locked(self) -> Iterator[None]:
+        self._db.reconnect_if_lost()
         try:
-            with self._db:
-                self._db.execute("BEGIN IMMEDIATE")
-                self._refresh_if_stale()
+            with self._db.write():
+                self._catch_up()
                 yield
+                seen = records.last_change(self._db)
         except ScenechatError:
-            raise  # refused before anything changed: the view is still the file's
+            raise  # refused before anything changed, or not committed: nothing was stored
         except BaseException:
-            self._data_version = -1  # anything else: read the file again before trusting it
+            self._stale = True  # anything else: read the memory again before trusting it
             raise
+        self._seen_change = max(self._seen_change, seen)  # after the commit: ids are final
 
-    @contextmanager
-    def _translated_errors(self) -> Iterator[None]:
-        try:
-            yield
-        except sqlite3.OperationalError as error:
-            if "locked" in str(error) or "busy" in str(error):
-                raise MemoryInUseError(
-                    f"memory {self.location} is in use by another scenechat; try again"
-                ) from None
-            raise MemoryFileError(f"memory {self.location}: cannot be written ({error})") from None
+    def _log(self, kind: str, scene_id: int, payload: dict[str, Any]) -> None:
+        records.log_act(self._db, kind, scene_id, payload, robot=self.robot)
 
     def _write_block(self, scene_id: int, pairs: dict[Pair, float], ids: dict[str, int]) -> None:
         """The scene's pairs against every live scene, superseding its older block."""
@@ -383,7 +419,13 @@ class SceneMemory:
         sup = [ids[b] for _, b in pairs]
         write_block(self._db, scene_id, sub, sup, list(pairs.values()))
 
-    # -- reading the file ----------------------------------------------------------------
+    # -- reading the store ---------------------------------------------------------------
+    def _stored_pairs(self) -> PairBuffer:
+        with self._db.snapshot():
+            return PairBuffer.load(self._db)
+
     def _load(self) -> None:
-        self._data_version = self._db.execute("PRAGMA data_version").fetchone()[0]
-        self._view.reset(records.live_classes(self._db))
+        with self._db.snapshot():
+            self._seen_change = records.last_change(self._db)
+            self._view.reset(records.live_classes(self._db))
+        self._stale = False

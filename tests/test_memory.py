@@ -149,8 +149,8 @@ def test_the_memory_stores_its_settings_and_a_schema_version(tmp_path: Path) -> 
         version = check.execute("PRAGMA user_version").fetchone()[0]
     assert meta["fuzziness"] == "0.4"
     assert meta["threshold"] == "0.97"
-    assert meta["schema_version"] == "2"
-    assert version == 2
+    assert meta["schema_version"] == "3"
+    assert version == 3
     assert SceneMemory.open(path).settings.fuzziness == 0.4
 
 
@@ -215,23 +215,23 @@ def test_session_settings_apply_to_new_classes_and_recognition_only(tmp_path: Pa
 def test_an_older_memory_is_migrated_after_a_copy_is_kept(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """The migration path, exercised with a schema 3 that adds a column (test-only)."""
+    """The migration path, exercised with a schema 4 that adds a column (test-only)."""
     import scenechat.memory.memory_file as store  # noqa: PLC0415
 
     path = tmp_path / "m.sqlite"
     taught(path).close()
     before = path.read_bytes()
-    monkeypatch.setattr(store, "SCHEMA_VERSION", 3)
-    monkeypatch.setitem(store.MIGRATIONS, 2, ("ALTER TABLE scenes ADD COLUMN note TEXT",))
+    monkeypatch.setattr(store, "SCHEMA_VERSION", 4)
+    monkeypatch.setitem(store.MIGRATIONS, 3, ("ALTER TABLE scenes ADD COLUMN note TEXT",))
     memory = SceneMemory.open(path)
     assert memory.names() == ("Scene1", "Scene2", "Scene3")
     memory.close()
     with sqlite3.connect(path) as check:
-        assert check.execute("PRAGMA user_version").fetchone()[0] == 3
+        assert check.execute("PRAGMA user_version").fetchone()[0] == 4
         assert "note" in [row[1] for row in check.execute("PRAGMA table_info(scenes)")]
-    backup = tmp_path / "m.sqlite.schema2.bak"
+    backup = tmp_path / "m.sqlite.schema3.bak"
     with sqlite3.connect(backup) as old:
-        assert old.execute("PRAGMA user_version").fetchone()[0] == 2
+        assert old.execute("PRAGMA user_version").fetchone()[0] == 3
         assert old.execute("SELECT count(*) FROM scenes").fetchone()[0] == 3
     assert len(before) > 0
 

@@ -49,7 +49,7 @@ def test_the_hierarchy_survives_the_upgrade_with_the_papers_degrees(schema1: Pat
 def test_the_upgrade_keeps_a_copy_and_leaves_one_block_per_live_scene(schema1: Path) -> None:
     SceneMemory.open(schema1).close()
     with sqlite3.connect(schema1) as upgraded:
-        assert upgraded.execute("PRAGMA user_version").fetchone()[0] == 2
+        assert upgraded.execute("PRAGMA user_version").fetchone()[0] == 3
         tables = {r[0] for r in upgraded.execute("SELECT name FROM sqlite_master")}
         assert "subsumptions" not in tables
         assert upgraded.execute("SELECT count(*) FROM pair_blocks").fetchone()[0] == 4
