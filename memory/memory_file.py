@@ -33,6 +33,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from scenechat.memory.database import Executes
 from scenechat.memory.errors import MemoryFileError
 from scenechat.memory.pair_blocks import write_block
 from scenechat.reasoner import DEFAULT_FUZZINESS, DEFAULT_THRESHOLD
@@ -254,7 +255,7 @@ def _create(connection: sqlite3.Connection, settings: MemorySettings) -> None:
         connection.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
 
 
-def read_settings(connection: sqlite3.Connection) -> MemorySettings:
+def read_settings(connection: Executes) -> MemorySettings:
     meta = dict(connection.execute("SELECT key, value FROM meta").fetchall())
     try:
         return MemorySettings(float(meta["fuzziness"]), float(meta["threshold"]))

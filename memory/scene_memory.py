@@ -23,18 +23,18 @@ from __future__ import annotations
 import socket
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from scenechat.memory import records
-from scenechat.memory.errors import MemoryConflictError, SceneNameError, UnknownSceneError
+from scenechat.memory.errors import MemoryUnavailableError, SceneNameError, UnknownSceneError
 from scenechat.memory.knowledge_view import KnowledgeView
 from scenechat.memory.memory_file import MemorySettings, read_settings
 from scenechat.memory.pair_blocks import drop_blocks, newest_block, write_block
 from scenechat.memory.pair_buffer import PairBuffer
 from scenechat.memory.scene_names import checked_name
 from scenechat.memory.store import Store, open_store
+from scenechat.memory.undo_acts import UndoActs
 from scenechat.reasoner import (
     ClassTable,
     Hierarchy,
@@ -51,13 +51,9 @@ from scenechat.reasoner import (
 Pair = tuple[str, str]
 
 
-@dataclass(frozen=True, slots=True)
-class Undone:
-    """What `undo` reverted: the kind of act and the scene name(s) involved."""
-
-    kind: str
-    name: str
-    other_name: str | None = None
+MAX_CHANGES_APPLIED = 500
+"""More scenes changed than this since the view was last brought up to date (a robot that
+was away a long time): reading everything anew is then quicker than applying each."""
 
 
 def default_robot() -> str:
@@ -65,7 +61,7 @@ def default_robot() -> str:
     return socket.gethostname() or "robot"
 
 
-class SceneMemory:
+class SceneMemory(UndoActs):
     """The durable store of learned scenes, with the reasoner's view of them kept in step."""
 
     def __init__(self, store: Store, *, robot: str) -> None:
@@ -179,6 +175,11 @@ class SceneMemory:
         return str(robot), str(at)
 
     @property
+    def store(self) -> Store:
+        """The database under this memory (for tools that read its rows, like the copy)."""
+        return self._db
+
+    @property
     def table(self) -> ClassTable:
         return self._view.table
 
@@ -283,89 +284,20 @@ class SceneMemory:
         self.changes_here += 1
         return old, new_name
 
-    def undo(self) -> Undone | None:
-        """Revert this robot's last change (learn, widen, forget or rename); None when there is
-        none. Another robot's later change to the same scene is not taken back with it: then
-        nothing changes and `MemoryConflictError` says who."""
-        with self._transaction():
-            act = records.last_act(self._db, robot=self.robot)
-            if act is None:
-                return None
-            act_id, kind, scene_id, payload = act
-            others = records.later_robots(self._db, act_id, scene_id, robot=self.robot)
-            if others:
-                raise MemoryConflictError(
-                    f"{', '.join(others)} changed that scene after my last change to it, so I "
-                    "cannot take my change back alone"
-                )
-            undo = {
-                "learn": self._undo_learn,
-                "widen": self._undo_widen,
-                "forget": self._undo_forget,
-                "rename": self._undo_rename,
-            }[kind]
-            records.log_change(self._db, scene_id, effect=records.UNDONE[kind], robot=self.robot)
-            done = undo(act_id, scene_id, payload)
-        self.changes_here += 1
-        return done
-
-    # -- undo, one act at a time -----------------------------------------------------------
-    def _undo_learn(self, act_id: int, scene_id: int, _: dict[str, Any]) -> Undone:
-        name = self._view.name_of(scene_id)
-        with self._transaction():
-            self._db.execute("DELETE FROM scenes WHERE id = ?", (scene_id,))
-            self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
-        self._view.evict(name)
-        return Undone("learn", name)
-
-    def _undo_widen(self, act_id: int, scene_id: int, payload: dict[str, Any]) -> Undone:
-        name = self._view.name_of(scene_id)
-        previous = records.class_of(payload["previous"])
-        table, row = self._view.table.without_row(self._view.rows[name]).with_class(name, previous)
-        pairs = pairs_with(table, row)
-        with self._transaction():
-            records.write_class(self._db, scene_id, previous, replace=True)
-            self._db.execute("DELETE FROM examples WHERE id = ?", (payload["example"],))
-            self._write_block(scene_id, pairs, self._view.ids)
-            self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
-        self._view.replace(name, table, row, pairs)
-        return Undone("widen", name)
-
-    def _undo_forget(self, act_id: int, scene_id: int, _: dict[str, Any]) -> Undone:
-        (name,) = self._db.execute("SELECT name FROM scenes WHERE id = ?", (scene_id,)).fetchone()
-        if name.casefold() in self._view.spelling:
-            raise SceneNameError(
-                f"a scene called {self._view.spelling[name.casefold()]!r} exists now, so "
-                f"{name!r} cannot come back; rename that one first"
-            )
-        scene_class = records.read_class(self._db, scene_id)
-        table, row = self._view.table.with_class(name, scene_class)
-        pairs = pairs_with(table, row)
-        with self._transaction():
-            self._db.execute("UPDATE scenes SET forgotten = 0 WHERE id = ?", (scene_id,))
-            self._write_block(scene_id, pairs, self._view.ids | {name: scene_id})
-            self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
-        self._view.admit(name, scene_id, table, row, pairs)
-        return Undone("forget", name)
-
-    def _undo_rename(self, act_id: int, scene_id: int, payload: dict[str, Any]) -> Undone:
-        current, previous = self._view.name_of(scene_id), str(payload["from"])
-        taken = self._view.spelling.get(previous.casefold())
-        if taken is not None and taken != current:
-            raise SceneNameError(f"a scene called {taken!r} exists now; rename that one first")
-        with self._transaction():
-            self._db.execute("UPDATE scenes SET name = ? WHERE id = ?", (previous, scene_id))
-            self._db.execute("DELETE FROM acts WHERE id = ?", (act_id,))
-        self._view.relabel(current, previous)
-        return Undone("rename", previous, current)
-
     # -- what the others changed -----------------------------------------------------------
     def refresh(self) -> bool:
         """Bring the view up to date with what other robots (or processes) changed since it
         was last; True if anything did. A lost connection (a server restarted) is made again
         first. Cheap when nothing changed: one small query, or for SQLite a pragma."""
-        self._db.reconnect_if_lost()
-        if not self._db.may_have_changed() and not self._stale:
+        try:
+            return self._refresh_once()
+        except MemoryUnavailableError:
+            if not self._db.reconnect_if_lost():
+                raise
+            return self._refresh_once()  # the server restarted between two turns
+
+    def _refresh_once(self) -> bool:
+        if not self._db.may_have_changed(self._seen_change) and not self._stale:
             return False
         with self._db.snapshot():
             return self._catch_up()
@@ -378,6 +310,9 @@ class SceneMemory:
         news = records.changes_since(self._db, self._seen_change)
         if not news.effects:
             return False
+        if len(news.effects) > MAX_CHANGES_APPLIED:
+            self._load()
+            return True
         self._seen_change = news.newest
         states = records.scene_states(self._db, news.effects)
         if not self._view.apply(news.effects, states, lambda i: newest_block(self._db, i)):

@@ -80,7 +80,7 @@ class SqliteStore:
         finally:
             self._db.execute("COMMIT")
 
-    def may_have_changed(self) -> bool:
+    def may_have_changed(self, seen_change: int) -> bool:  # noqa: ARG002 - the pragma tells
         version = int(self._db.execute("PRAGMA data_version").fetchone()[0])
         changed, self._data_version = version != self._data_version, version
         return changed

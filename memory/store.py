@@ -11,6 +11,7 @@ imported only then), anything else an SQLite file or `:memory:`.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from contextlib import AbstractContextManager
 from typing import Any, Protocol
@@ -21,9 +22,21 @@ from scenechat.memory.memory_file import MemorySettings
 POSTGRES_PREFIXES = ("postgresql://", "postgres://")
 
 
+_USERINFO_PASSWORD = re.compile(r"^(postgres(?:ql)?://[^/@:?#]*):[^@/?#]*@")
+_QUERY_PASSWORD = re.compile(r"([?&]password=)[^&#]*")
+
+
 def is_server(location: str) -> bool:
     """Whether `location` names a PostgreSQL server rather than an SQLite file."""
     return location.startswith(POSTGRES_PREFIXES)
+
+
+def masked(location: str) -> str:
+    """`location` fit to show or record: a server URI's password (in its user part or its
+    `password=` parameter) replaced by `***`. Other locations are returned as they are."""
+    if not is_server(location):
+        return location
+    return _QUERY_PASSWORD.sub(r"\1***", _USERINFO_PASSWORD.sub(r"\1:***@", location))
 
 
 class Store(Protocol):
@@ -58,8 +71,9 @@ class Store(Protocol):
         """One read transaction: every statement in it sees the memory at the same moment."""
         ...
 
-    def may_have_changed(self) -> bool:
-        """False only when nobody can have written since the last call (a cheap check)."""
+    def may_have_changed(self, seen_change: int) -> bool:
+        """False only when nobody can have written since the change `seen_change` (a cheap
+        check: one pragma, or one small query)."""
         ...
 
     def reconnect_if_lost(self) -> bool:

@@ -5,6 +5,7 @@
     scenechat review FILE.rrd        summarise a recorded session
     scenechat export --fuzzydl PATH  write the learned scenes as a fuzzyDL knowledge base
     scenechat serve [options]        answer utterances from ROS 2 topics (robot side, no terminal)
+    scenechat memory copy FROM TO    copy a memory between SQLite and PostgreSQL, verified
 
 Exit status: 0 success, 1 an expectation failed, 2 a usage or input error (with one message).
 """
@@ -25,14 +26,21 @@ from scenechat.dialogue import ScriptResult, Turn, play
 from scenechat.errors import UsageError
 from scenechat.grounding.ros_messages import require_ros
 from scenechat.grounding.zenoh_source import DEFAULT_ENDPOINT, domain_id_from_env
-from scenechat.memory import IN_MEMORY, SceneMemory, write_knowledge_base
+from scenechat.memory import (
+    IN_MEMORY,
+    SceneMemory,
+    copy_memory,
+    is_server,
+    masked,
+    write_knowledge_base,
+)
 from scenechat.reasoner import ScenechatError
 from scenechat.session import LiveOptions, Percepts, Session
 
 N = TypeVar("N", int, float)
 USAGE_ERROR = 2
 EXPECTATION_FAILED = 1
-COMMANDS = ("chat", "run", "review", "export", "serve")
+COMMANDS = ("chat", "run", "review", "export", "serve", "memory")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -133,14 +141,27 @@ def _review(options: argparse.Namespace) -> int:
 
 def _export(options: argparse.Namespace) -> int:
     memory_path = options.memory or str(paths.default_memory())
-    if memory_path != IN_MEMORY and not Path(memory_path).is_file():
+    if not is_server(memory_path) and memory_path != IN_MEMORY and not Path(memory_path).is_file():
         raise UsageError(f"memory {memory_path}: no such file; nothing to export")
-    memory = SceneMemory.open(memory_path)
+    memory = SceneMemory.open(memory_path, robot=options.robot)
     try:
         count = write_knowledge_base(memory, Path(options.fuzzydl))
     finally:
         memory.close()
     print(f"wrote {count} scene{'s' if count != 1 else ''} to {options.fuzzydl}", file=sys.stderr)
+    return 0
+
+
+def _memory_copy(options: argparse.Namespace) -> int:
+    report = copy_memory(options.source, options.target)
+    scenes = report.counts["scenes"]
+    print(
+        f"copied {scenes} scene{'s' if scenes != 1 else ''} ({report.counts['examples']} "
+        f"examples, {report.counts['acts']} acts) from {masked(options.source)} to "
+        f"{masked(options.target)}; verified: every table's count and the classes' and "
+        f"hierarchy's checksum {report.checksum[:16]} match",
+        file=sys.stderr,
+    )
     return 0
 
 
@@ -240,7 +261,14 @@ def _parser() -> argparse.ArgumentParser:
     shared.add_argument(
         "--memory",
         metavar="PATH",
-        help=f"learned scenes (default {paths.default_memory()}; {IN_MEMORY} keeps nothing)",
+        help=f"learned scenes: an SQLite file (default {paths.default_memory()}; {IN_MEMORY}"
+        " keeps nothing) or a PostgreSQL server several robots share, postgresql://...",
+    )
+    shared.add_argument(
+        "--robot",
+        metavar="NAME",
+        help="who this robot is to a shared memory: each scene records who taught it, and"
+        " undo takes back this robot's own changes (default: the host name)",
     )
     shared.add_argument("--record", metavar="PATH.rrd", help="write the session's recording here")
     shared.add_argument("--no-record", action="store_true", help="write no recording")
@@ -320,8 +348,19 @@ def _parser() -> argparse.ArgumentParser:
     export_parser.add_argument(
         "--fuzzydl", metavar="PATH", required=True, help="write a fuzzyDL knowledge base here"
     )
-    export_parser.add_argument("--memory", metavar="PATH", help="the memory to export")
+    export_parser.add_argument(
+        "--memory", metavar="PATH", help="the memory to export (a file or postgresql://...)"
+    )
+    export_parser.add_argument("--robot", metavar="NAME", help=argparse.SUPPRESS)
     export_parser.set_defaults(handler=_export)
+    memory_parser = commands.add_parser("memory", help="manage memories")
+    memory_commands = memory_parser.add_subparsers(dest="memory_command", required=True)
+    copy_parser = memory_commands.add_parser(
+        "copy", help="copy a memory between SQLite and PostgreSQL (either way), verified"
+    )
+    copy_parser.add_argument("source", metavar="FROM", help="an SQLite file or postgresql://...")
+    copy_parser.add_argument("target", metavar="TO", help="a new SQLite file or an empty database")
+    copy_parser.set_defaults(handler=_memory_copy)
     return parser
 
 

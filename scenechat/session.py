@@ -45,14 +45,17 @@ class Session:
         if options.memory is None:
             paths.default_memory().parent.mkdir(parents=True, exist_ok=True)
         self.memory = SceneMemory.open(
-            memory_path, fuzziness=options.fuzziness, threshold=options.threshold
+            memory_path,
+            fuzziness=options.fuzziness,
+            threshold=options.threshold,
+            robot=getattr(options, "robot", None),
         )
         for note in self.memory.overridden():
             print(f"scenechat: {note}", file=sys.stderr)
         if self.memory.upgrade_backup is not None:
             print(
-                f"scenechat: memory {memory_path} was upgraded for this version; the file as it"
-                f" was is kept as {self.memory.upgrade_backup}",
+                f"scenechat: memory {self.memory.location} was upgraded for this version; the"
+                f" file as it was is kept as {self.memory.upgrade_backup}",
                 file=sys.stderr,
             )
         self.manager = DialogueManager(

@@ -1,4 +1,6 @@
-"""The SQLite memory: durable, exact after reopening, and never touching a file it does not own."""
+"""The memory: durable and exact after reopening in either store (an SQLite file, a PostgreSQL
+server: the tests taking `memory_location` run against both), and never touching a file it does
+not own."""
 
 from __future__ import annotations
 
@@ -36,8 +38,8 @@ def taught(path: Path | str) -> SceneMemory:
     return memory
 
 
-def test_learned_scenes_and_hierarchy_survive_reopening(tmp_path: Path) -> None:
-    path = tmp_path / "memory.sqlite"
+def test_learned_scenes_and_hierarchy_survive_reopening(memory_location: str) -> None:
+    path = memory_location
     taught(path).close()
     memory = SceneMemory.open(path)
     assert memory.names() == ("Scene1", "Scene2", "Scene3")
@@ -71,8 +73,8 @@ def test_a_learned_scene_is_committed_before_learn_returns(tmp_path: Path) -> No
     assert SceneMemory.open(path).names() == ("desk",)
 
 
-def test_forgetting_removes_the_scene_and_its_hierarchy_pairs(tmp_path: Path) -> None:
-    path = tmp_path / "memory.sqlite"
+def test_forgetting_removes_the_scene_and_its_hierarchy_pairs(memory_location: str) -> None:
+    path = memory_location
     memory = taught(path)
     assert memory.forget("scene2") == "Scene2"
     assert dict(memory.hierarchy) == {("Scene3", "Scene1"): 1.0}
@@ -84,8 +86,8 @@ def test_forgetting_removes_the_scene_and_its_hierarchy_pairs(tmp_path: Path) ->
         reopened.forget("Scene2")
 
 
-def test_names_are_unique_regardless_of_case(tmp_path: Path) -> None:
-    memory = taught(tmp_path / "m.sqlite")
+def test_names_are_unique_regardless_of_case(memory_location: str) -> None:
+    memory = taught(memory_location)
     assert memory.resolve("SCENE1") == "Scene1"
 
 
@@ -154,8 +156,8 @@ def test_the_memory_stores_its_settings_and_a_schema_version(tmp_path: Path) -> 
     assert SceneMemory.open(path).settings.fuzziness == 0.4
 
 
-def test_widening_keeps_every_example_and_undo_restores_the_class(tmp_path: Path) -> None:
-    path = tmp_path / "m.sqlite"
+def test_widening_keeps_every_example_and_undo_restores_the_class(memory_location: str) -> None:
+    path = memory_location
     memory = taught(path)
     memory.widen("Scene2", S3)
     assert dict(memory.scene_class("Scene2")) == {
@@ -171,8 +173,8 @@ def test_widening_keeps_every_example_and_undo_restores_the_class(tmp_path: Path
     assert reopened.examples("Scene2") == [S2]
 
 
-def test_undo_walks_back_forget_rename_and_learn_in_order(tmp_path: Path) -> None:
-    memory = taught(tmp_path / "m.sqlite")
+def test_undo_walks_back_forget_rename_and_learn_in_order(memory_location: str) -> None:
+    memory = taught(memory_location)
     memory.forget("Scene1")
     memory.rename("Scene2", "kitchen")
     assert memory.undo() == Undone("rename", "Scene2", "kitchen")
@@ -183,23 +185,23 @@ def test_undo_walks_back_forget_rename_and_learn_in_order(tmp_path: Path) -> Non
     assert memory.names() == ("Scene1", "Scene2")
 
 
-def test_a_forgotten_name_can_be_taught_again(tmp_path: Path) -> None:
-    memory = taught(tmp_path / "m.sqlite")
+def test_a_forgotten_name_can_be_taught_again(memory_location: str) -> None:
+    memory = taught(memory_location)
     memory.forget("Scene1")
     memory.learn("scene1", S2)
     assert memory.names() == ("Scene2", "Scene3", "scene1")
 
 
-def test_renaming_onto_a_taken_name_is_refused(tmp_path: Path) -> None:
-    memory = taught(tmp_path / "m.sqlite")
+def test_renaming_onto_a_taken_name_is_refused(memory_location: str) -> None:
+    memory = taught(memory_location)
     with pytest.raises(SceneNameError, match="exists already"):
         memory.rename("Scene1", "scene2")
     assert memory.rename("Scene1", "SCENE1") == ("Scene1", "SCENE1")
 
 
-def test_session_settings_apply_to_new_classes_and_recognition_only(tmp_path: Path) -> None:
+def test_session_settings_apply_to_new_classes_and_recognition_only(memory_location: str) -> None:
     """Made with phi .5, opened with phi .3 and theta .6: old classes keep their shoulders."""
-    path = tmp_path / "m.sqlite"
+    path = memory_location
     taught(path).close()
     session = SceneMemory.open(path, fuzziness=0.3, threshold=0.6)
     assert (session.settings.fuzziness, session.settings.threshold) == (0.3, 0.6)
