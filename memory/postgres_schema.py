@@ -97,7 +97,7 @@ def prepare(connection: psycopg.Connection[Any], settings: MemorySettings, locat
     """Create the schema in a database that has none, else check (and upgrade) it."""
     with connection.transaction():
         connection.execute("SELECT pg_advisory_xact_lock(%s)", (LOCK_KEY,))
-        if connection.execute("SELECT to_regclass('scenechat.meta')").fetchone()[0] is None:
+        if _one(connection, "SELECT to_regclass('scenechat.meta')") is None:
             _refuse_foreign_schema(connection, location)
             _create(connection, settings)
             return
@@ -114,14 +114,18 @@ def prepare(connection: psycopg.Connection[Any], settings: MemorySettings, locat
 
 
 def _refuse_foreign_schema(connection: psycopg.Connection[Any], location: str) -> None:
-    (tables,) = connection.execute(
-        "SELECT count(*) FROM pg_tables WHERE schemaname = %s", (SCHEMA,)
-    ).fetchone()
-    if tables:
+    if _one(connection, "SELECT count(*) FROM pg_tables WHERE schemaname = %s", SCHEMA):
         raise MemoryFileError(
             f"memory {location}: the database has a schema {SCHEMA!r} that is not a scenechat "
             "memory; it was left untouched; use another database"
         )
+
+
+def _one(connection: psycopg.Connection[Any], sql: str, *params: Any) -> Any:
+    """The one value a query of one row gives."""
+    row = connection.execute(sql, params).fetchone()
+    assert row is not None  # an aggregate or a function call: always one row
+    return row[0]
 
 
 def _checked_version(meta: dict[str, str], location: str) -> int:

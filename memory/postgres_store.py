@@ -114,7 +114,8 @@ class PostgresStore:
             raise self._unavailable(error, "lost its connection") from None
 
     def insert(self, sql: str, params: Sequence[Any] = ()) -> int:
-        return int(self.execute(f"{sql} RETURNING id", params).fetchone()[0])
+        (new_id,) = self.execute(f"{sql} RETURNING id", params).fetchone() or (0,)
+        return int(new_id)
 
     # -- transactions --------------------------------------------------------------------
     @contextmanager

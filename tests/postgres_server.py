@@ -5,7 +5,8 @@ temporary folder with password authentication (scram-sha-256) for every connecti
 `listen_addresses=''`: no TCP port is opened. `initdb` and `postgres` refuse to run as root, so
 when the tests run as root (CI does) the server runs as the `postgres` user, or as a system
 user created for it, and the folder is handed to that user. Without the binaries the tests that
-need a server are skipped, saying why.
+need a server are skipped, saying why. The server runs with `fsync=off`: the tests kill
+clients and restart the server, never the machine, and fsync would only make them slower.
 """
 
 from __future__ import annotations
@@ -106,7 +107,7 @@ class PostgresServer:
         secret.unlink()
 
     def start(self) -> None:
-        options = f"-c listen_addresses='' -k {self.sockets} -c fsync=on"
+        options = f"-c listen_addresses='' -k {self.sockets} -c fsync=off"
         self._run(
             str(PG_BIN / "pg_ctl"),
             "-D",

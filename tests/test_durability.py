@@ -1,4 +1,5 @@
-"""Nothing the robot said it learned is lost: killed processes, and two processes at once."""
+"""Nothing the robot said it learned is lost: killed processes, and two processes at once, in
+either store (an SQLite file, a PostgreSQL server)."""
 
 from __future__ import annotations
 
@@ -39,15 +40,20 @@ def learned_names(stdout: str) -> list[str]:
     return names
 
 
-def assert_memory_is_whole(path: Path) -> SceneMemory:
+def assert_memory_is_whole(path: str) -> SceneMemory:
+    """Every scene whole (a class and an example) and the hierarchy exact."""
     memory = SceneMemory.open(path)
     classes = {name: memory.scene_class(name) for name in memory.names()}
+    assert all(classes.values()), "a scene without a class"
+    assert all(memory.examples(name) for name in memory.names()), "a scene without an example"
     assert dict(memory.hierarchy) == dict(hierarchy_of(ClassTable.from_classes(classes)))
     return memory
 
 
-def test_killing_the_process_at_random_moments_loses_no_learned_scene(tmp_path: Path) -> None:
-    memory_path = tmp_path / "memory.sqlite"
+def test_killing_the_process_at_random_moments_loses_no_learned_scene(
+    tmp_path: Path, memory_location: str
+) -> None:
+    memory_path = memory_location
     script = teaching_script(tmp_path / "teach.txt", "scene", count=400)
     rng = random.Random(7)
     said: set[str] = set()
@@ -67,8 +73,10 @@ def test_killing_the_process_at_random_moments_loses_no_learned_scene(tmp_path: 
     assert len(said) > 10  # the kills did land in the middle of teaching
 
 
-def test_two_processes_teaching_one_memory_lose_nothing(tmp_path: Path) -> None:
-    memory_path = tmp_path / "memory.sqlite"
+def test_two_processes_teaching_one_memory_lose_nothing(
+    tmp_path: Path, memory_location: str
+) -> None:
+    memory_path = memory_location
     SceneMemory.open(memory_path).close()
     first = start_scenechat(
         "run",
@@ -97,8 +105,8 @@ def test_two_processes_teaching_one_memory_lose_nothing(tmp_path: Path) -> None:
     assert set(memory.names()) == said
 
 
-def test_a_process_sees_what_another_taught_before_it_answers(tmp_path: Path) -> None:
-    memory_path = tmp_path / "memory.sqlite"
+def test_a_process_sees_what_another_taught_before_it_answers(memory_location: str) -> None:
+    memory_path = memory_location
     mine = SceneMemory.open(memory_path)
     other = SceneMemory.open(memory_path)
     from scenechat.reasoner import SceneIndividual  # noqa: PLC0415
