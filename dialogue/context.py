@@ -66,8 +66,8 @@ class Context:
         self._changes: list[Frame | None] = []
         """What "undo" takes back, last first: the table before an edit of it, or None for a
         change to memory (memory.undo() knows what that was)."""
-        self._seen_version = memory.version
-        self._first_version = memory.version
+        self._seen_version = memory.changes_here  # this conversation's, not other robots'
+        self._first_version = memory.changes_here
 
     def set_frame(self, frame: Frame) -> None:
         """New percepts (already validated): edits made before are no longer undone."""
@@ -96,13 +96,13 @@ class Context:
         """The last change to memory was taken back (that is not a change to take back)."""
         if self._changes and self._changes[-1] is None:
             self._changes.pop()
-        self._seen_version = self.memory.version
+        self._seen_version = self.memory.changes_here
 
     def _note_memory_changes(self) -> None:
-        changed = self.memory.version - self._seen_version
+        changed = self.memory.changes_here - self._seen_version
         self._changes.extend([None] * max(0, min(changed, MAX_UNDO)))
         del self._changes[:-MAX_UNDO]
-        self._seen_version = self.memory.version
+        self._seen_version = self.memory.changes_here
 
     def mention(self, *object_ids: str) -> None:
         """Objects this turn named or answered about: one id, or the ids of a plural together
@@ -116,7 +116,7 @@ class Context:
     def changed_here(self) -> bool:
         """Whether this conversation changed the table or the memory (what "undo" may take
         back without asking: a change made before it began is asked about first)."""
-        return bool(self._changes) or self.memory.version != self._first_version
+        return bool(self._changes) or self.memory.changes_here != self._first_version
 
     def ask(self, question: Question) -> None:
         self.question = question

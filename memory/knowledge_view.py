@@ -42,11 +42,17 @@ class KnowledgeView:
         self.version = 0
 
     def reset(self, scenes: list[tuple[int, str, Triples]]) -> None:
-        """Everything anew from (scene id, name, class) rows, as the file holds them now."""
-        self.table = ClassTable.from_rows([n for _, n, _ in scenes], [c for _, _, c in scenes])
+        """Everything anew from (scene id, name, class) rows, as the store holds them now."""
+        table = ClassTable.from_rows([n for _, n, _ in scenes], [c for _, _, c in scenes])
+        self.reset_to([i for i, _, _ in scenes], table)
+
+    def reset_to(self, ids: list[int], table: ClassTable) -> None:
+        """Everything anew: the live scenes' ids, in the order of `table`'s rows."""
+        self.table = table
         self.ids, self.rows, self.spelling, self.by_id = {}, {}, {}, {}
-        for row, (scene_id, name, _) in enumerate(scenes):
+        for row, (scene_id, name) in enumerate(zip(ids, table.names, strict=True)):
             self._enter(name, scene_id, row)
+        self._names = None
         self._pairs = None
         self.changed()
 

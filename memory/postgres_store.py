@@ -26,17 +26,21 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
+import numpy as np
 import psycopg
 from psycopg import pq
 
 from scenechat.memory import records
-from scenechat.memory.errors import MemoryUnavailableError, SceneNameError
+from scenechat.memory.errors import MemoryInUseError, MemoryUnavailableError, SceneNameError
 from scenechat.memory.memory_file import MemorySettings
 from scenechat.memory.postgres_schema import LOCK_KEY, SCHEMA, prepare
 from scenechat.memory.store import masked
+from scenechat.reasoner import ClassTable
 
 CONNECT_TIMEOUT_S = 10
 """How long to wait for the server at start: the command then exits within 15 s."""
+LOCK_TIMEOUT = "5s"
+"""How long a write waits for another robot's write to finish (they take milliseconds)."""
 _LOST = (psycopg.OperationalError, psycopg.InterfaceError)
 
 
@@ -75,6 +79,7 @@ class PostgresStore:
         except psycopg.Error as error:
             raise self._unavailable(error, "cannot be reached") from None
         connection.execute(f"SET search_path TO {SCHEMA}")
+        connection.execute(f"SET lock_timeout = '{LOCK_TIMEOUT}'")
         return connection
 
     def reconnect_if_lost(self) -> bool:
@@ -124,10 +129,14 @@ class PostgresStore:
             yield
             return
         self.token = uuid.uuid4().hex
-        try:
-            with self._conn.transaction():
+        try:  # pipelined: statements whose results are not read go out without a round trip
+            with self._conn.pipeline(), self._conn.transaction():
                 self._conn.execute("SELECT pg_advisory_xact_lock(%s)", (LOCK_KEY,))
                 yield
+        except psycopg.errors.LockNotAvailable:
+            raise MemoryInUseError(
+                f"memory {self.location} is busy with another robot's change; try again"
+            ) from None
         except psycopg.errors.UniqueViolation:
             raise SceneNameError(
                 "another robot took that name at the same moment; choose another"
@@ -158,6 +167,27 @@ class PostgresStore:
                 yield
         except _LOST as error:
             raise self._unavailable(error, "lost its connection") from None
+
+    def live_table(self) -> tuple[list[int], ClassTable]:
+        """One row per feature with arrays of the classes that have it, read in binary: at
+        100,000 scenes that is 70 rows instead of millions (one Python tuple each)."""
+        scenes = self.execute(
+            "SELECT id, name FROM scenes WHERE forgotten = 0 ORDER BY id"
+        ).fetchall()
+        ids = np.array([i for i, _ in scenes], dtype=np.int64)
+        columns = {}
+        try:
+            with self._conn.cursor(binary=True) as cursor:
+                for feature, scene_ids, lower, upper in cursor.execute(
+                    "SELECT c.feature, array_agg(c.scene_id), array_agg(c.lower), "
+                    "array_agg(c.upper) FROM class_features c JOIN scenes s "
+                    "ON s.id = c.scene_id WHERE s.forgotten = 0 GROUP BY c.feature"
+                ):
+                    rows = np.searchsorted(ids, np.array(scene_ids, dtype=np.int64))
+                    columns[feature] = (rows, np.array(lower), np.array(upper))
+        except _LOST as error:
+            raise self._unavailable(error, "lost its connection") from None
+        return ids.tolist(), ClassTable.from_columns([n for _, n in scenes], columns)
 
     def may_have_changed(self, seen_change: int) -> bool:
         return records.last_change(self) != seen_change

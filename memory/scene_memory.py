@@ -362,5 +362,5 @@ class SceneMemory(UndoActs):
     def _load(self) -> None:
         with self._db.snapshot():
             self._seen_change = records.last_change(self._db)
-            self._view.reset(records.live_classes(self._db))
+            self._view.reset_to(*self._db.live_table())
         self._stale = False

@@ -15,8 +15,10 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from scenechat.memory import records
 from scenechat.memory.errors import MemoryFileError, MemoryInUseError
 from scenechat.memory.memory_file import MemorySettings, connect, prepare
+from scenechat.reasoner import ClassTable
 
 
 class SqliteStore:
@@ -84,6 +86,11 @@ class SqliteStore:
         version = int(self._db.execute("PRAGMA data_version").fetchone()[0])
         changed, self._data_version = version != self._data_version, version
         return changed
+
+    def live_table(self) -> tuple[list[int], ClassTable]:
+        scenes = records.live_classes(self)
+        table = ClassTable.from_rows([n for _, n, _ in scenes], [c for _, _, c in scenes])
+        return [i for i, _, _ in scenes], table
 
     def reconnect_if_lost(self) -> bool:
         return False  # a file cannot go away between two turns the way a server can

@@ -18,6 +18,7 @@ from typing import Any, Protocol
 
 from scenechat.memory.database import Rows
 from scenechat.memory.memory_file import MemorySettings
+from scenechat.reasoner import ClassTable
 
 POSTGRES_PREFIXES = ("postgresql://", "postgres://")
 
@@ -74,6 +75,11 @@ class Store(Protocol):
     def may_have_changed(self, seen_change: int) -> bool:
         """False only when nobody can have written since the change `seen_change` (a cheap
         check: one pragma, or one small query)."""
+        ...
+
+    def live_table(self) -> tuple[list[int], ClassTable]:
+        """The ids of the live scenes, in teaching order, and their class table (rows in the
+        same order): what opening reads, the bulk path of each store."""
         ...
 
     def reconnect_if_lost(self) -> bool:

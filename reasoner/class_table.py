@@ -127,6 +127,27 @@ class ClassTable:
         buffers.used = len(rows)
         return cls(features, columns, len(rows), np.ones(len(rows), dtype=bool), buffers)
 
+    @classmethod
+    def from_columns(
+        cls, names: list[str], columns: Mapping[str, tuple[IntArray, FloatArray, FloatArray]]
+    ) -> ClassTable:
+        """A table from each feature's (rows, lowers, uppers), rows indexing `names`: the bulk
+        path of a store that gives arrays (no Python object per breakpoint); the same table as
+        `from_rows` of the same classes."""
+        features = tuple(sorted(columns))
+        index = {f: j for j, f in enumerate(features)}
+        rows_room = len(names) + max(8, len(names) // 4)
+        buffers = _Buffers.allocate(rows_room, len(features) + max(8, len(features) // 4))
+        for feature, (rows, lower, upper) in columns.items():
+            buffers.lower[rows, index[feature]] = lower
+            buffers.upper[rows, index[feature]] = upper
+            buffers.mask[rows, index[feature]] = True
+        buffers.bits[: len(names)] = _pack(buffers.mask[: len(names)])
+        _derive(buffers, slice(0, len(names)))
+        buffers.names = list(names)
+        buffers.used = len(names)
+        return cls(features, index, len(names), np.ones(len(names), dtype=bool), buffers)
+
     def with_class(self, name: str, scene_class: SceneClass) -> tuple[ClassTable, int]:
         """This table with one more row; returns the new table and the row's index."""
         features, columns = self._vocabulary_with(scene_class)

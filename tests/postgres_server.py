@@ -5,8 +5,7 @@ temporary folder with password authentication (scram-sha-256) for every connecti
 `listen_addresses=''`: no TCP port is opened. `initdb` and `postgres` refuse to run as root, so
 when the tests run as root (CI does) the server runs as the `postgres` user, or as a system
 user created for it, and the folder is handed to that user. Without the binaries the tests that
-need a server are skipped, saying why. The server runs with `fsync=off`: the tests kill
-clients and restart the server, never the machine, and fsync would only make them slower.
+need a server are skipped, saying why.
 """
 
 from __future__ import annotations
@@ -66,6 +65,9 @@ class PostgresServer:
     user: str | None
     password: str = field(default_factory=lambda: secrets.token_hex(12))
     databases: int = 0
+    fsync: bool = False
+    """Off for the tests (they kill clients and restart the server, never the machine); on
+    for the benchmarks, whose commits must cost what they cost in use."""
 
     @property
     def data(self) -> Path:
@@ -107,7 +109,8 @@ class PostgresServer:
         secret.unlink()
 
     def start(self) -> None:
-        options = f"-c listen_addresses='' -k {self.sockets} -c fsync=off"
+        fsync = "on" if self.fsync else "off"
+        options = f"-c listen_addresses='' -k {self.sockets} -c fsync={fsync}"
         self._run(
             str(PG_BIN / "pg_ctl"),
             "-D",
@@ -144,14 +147,14 @@ class PostgresServer:
 
 
 @contextlib.contextmanager
-def running_server() -> Iterator[PostgresServer]:
+def running_server(*, fsync: bool = False) -> Iterator[PostgresServer]:
     why = missing_binaries()
     if why is not None:
         pytest.skip(why)
     pytest.importorskip("psycopg", reason="the 'postgres' extra (psycopg) is not installed")
     folder = Path(tempfile.mkdtemp(prefix="scenechat-pg-"))
     folder.chmod(0o755)  # the server's user must reach its cluster inside
-    server = PostgresServer(folder / "cluster", _server_user())
+    server = PostgresServer(folder / "cluster", _server_user(), fsync=fsync)
     try:
         server.init()
         server.start()

@@ -17,6 +17,7 @@ import threading
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -30,7 +31,8 @@ from scenechat.memory import (
     Undone,
     masked,
 )
-from scenechat.reasoner import ClassTable, SceneIndividual, hierarchy_of
+from scenechat.reasoner import ClassTable, SceneClass, SceneIndividual, hierarchy_of
+from tests import strategies as sst
 from tests.helpers import SCENECHAT, read_until, say, scenechat, start_scenechat
 from tests.postgres_server import PostgresServer
 
@@ -312,3 +314,25 @@ def test_a_memory_moves_between_the_stores_verified(tmp_path: Path, postgres_uri
     again = scenechat("memory", "copy", str(original), postgres_uri)
     assert again.returncode == 2
     assert "holds" in again.stderr
+
+
+@given(classes=st.dictionaries(st.sampled_from("abcdef"), sst.scene_classes(), max_size=6))
+def test_the_servers_bulk_table_is_the_files(classes: dict[str, SceneClass]) -> None:
+    """`ClassTable.from_columns` (the server's load path) builds `from_rows`'s table."""
+    names = list(classes)
+    by_feature: dict[str, tuple[list[int], list[float], list[float]]] = {}
+    for row, scene_class in enumerate(classes.values()):
+        for feature, shoulder in scene_class.items():
+            rows, lower, upper = by_feature.setdefault(feature, ([], [], []))
+            rows.append(row)
+            lower.append(shoulder.lower)
+            upper.append(shoulder.upper)
+    columns = {
+        f: (np.array(r), np.array(lo), np.array(up)) for f, (r, lo, up) in by_feature.items()
+    }
+    table = ClassTable.from_columns(names, columns)
+    expected = ClassTable.from_classes(classes)
+    assert table.names == expected.names
+    assert table.features == expected.features
+    for row, name in enumerate(names):
+        assert table.scene_class(row) == expected.scene_class(row) == classes[name]
