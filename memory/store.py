@@ -25,11 +25,14 @@ POSTGRES_PREFIXES = ("postgresql://", "postgres://")
 
 _USERINFO_PASSWORD = re.compile(r"^(postgres(?:ql)?://[^/@:?#]*):[^@/?#]*@")
 _QUERY_PASSWORD = re.compile(r"([?&]password=)[^&#]*")
+_KEYWORDS = re.compile(r"^\s*(host|hostaddr|dbname|user|port|service|password)\s*=")
+_KEYWORD_PASSWORD = re.compile(r"(\bpassword\s*=\s*)('(?:[^'\\]|\\.)*'|\S*)")
 
 
 def is_server(location: str) -> bool:
-    """Whether `location` names a PostgreSQL server rather than an SQLite file."""
-    return location.startswith(POSTGRES_PREFIXES)
+    """Whether `location` names a PostgreSQL server rather than an SQLite file: a libpq URI
+    (`postgresql://`, `postgres://`) or a libpq key=value string (`host=/run/pg dbname=x`)."""
+    return location.startswith(POSTGRES_PREFIXES) or _KEYWORDS.match(location) is not None
 
 
 def masked(location: str) -> str:
@@ -37,6 +40,8 @@ def masked(location: str) -> str:
     `password=` parameter) replaced by `***`. Other locations are returned as they are."""
     if not is_server(location):
         return location
+    if not location.startswith(POSTGRES_PREFIXES):
+        return _KEYWORD_PASSWORD.sub(r"\1***", location)
     return _QUERY_PASSWORD.sub(r"\1***", _USERINFO_PASSWORD.sub(r"\1:***@", location))
 
 

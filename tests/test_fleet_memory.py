@@ -34,7 +34,7 @@ from scenechat.memory import (
 from scenechat.reasoner import ClassTable, SceneClass, SceneIndividual, hierarchy_of
 from tests import strategies as sst
 from tests.helpers import SCENECHAT, read_until, say, scenechat, start_scenechat
-from tests.postgres_server import PostgresServer
+from tests.postgres_server import ADMIN, PostgresServer
 
 DESK = SceneIndividual.of({"hasBookRight": 0.8})
 SHELF = SceneIndividual.of({"hasBookRight": 1.6, "hasCupRight": 0.5})
@@ -264,6 +264,8 @@ def test_a_masked_location_never_holds_the_password(password: str) -> None:
         f"postgresql://robot:{password}@db.lab/fleet",
         f"postgres://robot:{password}@/fleet?host=/run/pg",
         f"postgresql:///fleet?user=robot&password={password}&host=/run/pg",
+        f"host=/run/pg dbname=fleet password={password} user=robot",
+        f"dbname=fleet password='{password}'",
     ):
         assert password not in masked(uri)
         assert "***" in masked(uri)
@@ -311,6 +313,9 @@ def test_a_memory_moves_between_the_stores_verified(tmp_path: Path, postgres_uri
         assert copied.taught_by("shelf")[0] == "kitchen"
         assert copied.undo() == Undone("forget", "moon")  # the undo history came along
         copied.close()
+    exported = scenechat("export", "--fuzzydl", str(tmp_path / "kb.fdl"), "--memory", postgres_uri)
+    assert exported.returncode == 0, exported.stderr
+    assert "(define-concept shelf" in (tmp_path / "kb.fdl").read_text()
     again = scenechat("memory", "copy", str(original), postgres_uri)
     assert again.returncode == 2
     assert "holds" in again.stderr
@@ -336,3 +341,16 @@ def test_the_servers_bulk_table_is_the_files(classes: dict[str, SceneClass]) -> 
     assert table.features == expected.features
     for row, name in enumerate(names):
         assert table.scene_class(row) == expected.scene_class(row) == classes[name]
+
+
+def test_a_libpq_key_value_string_names_the_server_too(postgres_server: PostgresServer) -> None:
+    database = postgres_server.new_database()
+    location = (
+        f"host={postgres_server.sockets} dbname={database} user={ADMIN} "
+        f"password={postgres_server.password}"
+    )
+    memory = SceneMemory.open(location, robot="hall")
+    memory.learn("desk", DESK)
+    assert postgres_server.password not in memory.location
+    memory.close()
+    assert SceneMemory.open(postgres_server.uri(database)).names() == ("desk",)
