@@ -21,7 +21,8 @@ after it.
 from __future__ import annotations
 
 import socket
-from collections.abc import Iterable, Iterator
+from collections import ChainMap
+from collections.abc import Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -207,7 +208,7 @@ class SceneMemory(UndoActs):
         todo = list(scenes)
         with self._transaction():
             table, new_pairs, learned = self._view.table, {}, []
-            spelling = dict(self._view.spelling)
+            spelling = ChainMap({}, self._view.spelling)  # the batch's names over the view's
             for name, example in todo:
                 checked_name(name)
                 if name.casefold() in spelling:
@@ -218,7 +219,7 @@ class SceneMemory(UndoActs):
                 pairs = pairs_with(table, row)  # against every scene live, the batch's so far too
                 new_pairs.update(pairs)
                 learned.append((name, example, scene_class, row, pairs))
-            ids = dict(self._view.ids)
+            ids = ChainMap({}, self._view.ids)  # not a copy: at 100,000 scenes that costs
             for name, example, scene_class, _, pairs in learned:
                 ids[name] = records.insert_scene(
                     self._db, name, fuzziness=self.settings.fuzziness, robot=self.robot
@@ -348,7 +349,7 @@ class SceneMemory(UndoActs):
     def _log(self, kind: str, scene_id: int, payload: dict[str, Any]) -> None:
         records.log_act(self._db, kind, scene_id, payload, robot=self.robot)
 
-    def _write_block(self, scene_id: int, pairs: dict[Pair, float], ids: dict[str, int]) -> None:
+    def _write_block(self, scene_id: int, pairs: dict[Pair, float], ids: Mapping[str, int]) -> None:
         """The scene's pairs against every live scene, superseding its older block."""
         sub = [ids[a] for a, _ in pairs]
         sup = [ids[b] for _, b in pairs]

@@ -8,6 +8,7 @@ with it: then nothing changes and `MemoryConflictError` says who.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import Any
@@ -41,7 +42,7 @@ class UndoActs:
     def _transaction(self) -> AbstractContextManager[None]:
         raise NotImplementedError
 
-    def _write_block(self, scene_id: int, pairs: dict[Pair, float], ids: dict[str, int]) -> None:
+    def _write_block(self, scene_id: int, pairs: dict[Pair, float], ids: Mapping[str, int]) -> None:
         raise NotImplementedError
 
     def undo(self) -> Undone | None:
