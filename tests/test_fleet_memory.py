@@ -25,6 +25,7 @@ from hypothesis import strategies as st
 from scenechat.grounding import demo_frame, ground
 from scenechat.memory import (
     MemoryConflictError,
+    MemoryFileError,
     MemoryUnavailableError,
     SceneMemory,
     SceneNameError,
@@ -354,3 +355,53 @@ def test_a_libpq_key_value_string_names_the_server_too(postgres_server: Postgres
     assert postgres_server.password not in memory.location
     memory.close()
     assert SceneMemory.open(postgres_server.uri(database)).names() == ("desk",)
+
+
+def test_the_servers_schema_is_upgraded_in_place_and_a_newer_one_refused(
+    postgres_uri: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The migration path, exercised with a schema 2 that adds a column (test-only)."""
+    import psycopg  # noqa: PLC0415 - the postgres extra
+
+    import scenechat.memory.postgres_schema as schema  # noqa: PLC0415
+
+    memory = SceneMemory.open(postgres_uri, robot="hall")
+    memory.learn("desk", DESK)
+    memory.close()
+    monkeypatch.setattr(schema, "SCHEMA_VERSION", 2)
+    monkeypatch.setitem(
+        schema.MIGRATIONS, 1, ("ALTER TABLE scenechat.scenes ADD COLUMN note text",)
+    )
+    assert SceneMemory.open(postgres_uri).names() == ("desk",)
+    with psycopg.connect(postgres_uri) as check:
+        meta: dict[str, str] = dict(
+            check.execute("SELECT key, value FROM scenechat.meta").fetchall()
+        )
+        columns = check.execute(
+            "SELECT column_name FROM information_schema.columns "
+            "WHERE table_schema = 'scenechat' AND table_name = 'scenes'"
+        ).fetchall()
+    assert meta["schema_version"] == "2"
+    assert ("note",) in columns
+    monkeypatch.setattr(schema, "SCHEMA_VERSION", 1)
+    with pytest.raises(MemoryFileError, match="newer scenechat"):
+        SceneMemory.open(postgres_uri)
+
+
+def test_a_schema_of_that_name_that_is_not_a_memory_is_refused_untouched(
+    postgres_uri: str,
+) -> None:
+    import psycopg  # noqa: PLC0415 - the postgres extra
+
+    with psycopg.connect(postgres_uri, autocommit=True) as other:
+        other.execute("CREATE SCHEMA scenechat")
+        other.execute("CREATE TABLE scenechat.orders (id int)")
+        other.execute("INSERT INTO scenechat.orders VALUES (7)")
+    with pytest.raises(MemoryFileError, match="not a scenechat memory"):
+        SceneMemory.open(postgres_uri)
+    with psycopg.connect(postgres_uri) as check:
+        tables = check.execute(
+            "SELECT tablename FROM pg_tables WHERE schemaname = 'scenechat'"
+        ).fetchall()
+        assert tables == [("orders",)]
+        assert check.execute("SELECT id FROM scenechat.orders").fetchall() == [(7,)]
