@@ -223,8 +223,12 @@ def server() -> Iterator[Any]:
         yield running
 
 
-def run(*, quick: bool = False) -> dict[str, Any]:
-    sizes = [1_000, 10_000] if quick else [10_000, 100_000]
+def run(
+    *, quick: bool = False, sizes: list[int] | None = None, fleet_at: int = 10_000, turns: int = 60
+) -> dict[str, Any]:
+    """The figures at `sizes` (default 10,000 and 100,000; 1,000 and 10,000 when `quick`),
+    four robots at `fleet_at` scenes, `turns` turns each."""
+    sizes = sizes or ([1_000, 10_000] if quick else [10_000, 100_000])
     report: dict[str, Any] = {
         "machine": {"cpus": os.cpu_count(), "load_average_at_start": os.getloadavg()},
         "single": [],
@@ -257,9 +261,9 @@ def run(*, quick: bool = False) -> dict[str, Any]:
                 row |= one_robot(location)
                 row["targets_met"] = all(row[k] <= v for k, v in TARGETS.items())
                 report["single"].append(row)
-            if size == 10_000:
-                report["fleet"]["postgres"] = four_robots(uri)
-                report["fleet"]["sqlite"] = four_robots(str(sqlite_path))
+            if size == fleet_at:
+                report["fleet"]["postgres"] = four_robots(uri, turns=turns)
+                report["fleet"]["sqlite"] = four_robots(str(sqlite_path), turns=turns)
     report["machine"]["load_average_at_end"] = os.getloadavg()
     return report
 

@@ -54,3 +54,18 @@ def test_ros_reports_decoding_and_the_end_to_end_delay() -> None:
     report = ros.run_end_to_end(seconds=0.5, count=5)
     assert report["published"] >= 10
     assert report["handled"] == report["published"]  # every message handled, none queued
+
+
+def test_the_fleet_benchmark_reports_both_stores() -> None:
+    """Tiny sizes, against the benchmark's own server (skipped, saying why, without one)."""
+    from bench import fleet  # noqa: PLC0415 - needs the postgres extra
+
+    report = fleet.run(sizes=[20], fleet_at=20, turns=8)
+    assert [(r["store"], r["scenes"]) for r in report["single"]] == [
+        ("postgres", 20),
+        ("sqlite", 20),
+    ]
+    assert {"open_s", "recognise_ms", "teach_ms", "refresh_ms", "rss_mb"} <= set(
+        report["single"][0]
+    )
+    assert report["fleet"]["postgres"]["scenes_after"] == 20 + 4 * 2  # each robot taught 2
