@@ -81,6 +81,14 @@ def _ros_rclpy(size: Size) -> Report:
     return {"ros_rclpy": ros_rclpy.run(quick=size != "full")}
 
 
+def _fleet(size: Size) -> Report:
+    from bench import fleet  # noqa: PLC0415 - needs the postgres extra and PostgreSQL 15
+
+    if size == "smoke":
+        return {"fleet": fleet.run(sizes=[20], fleet_at=20, turns=8)}
+    return {"fleet": fleet.run(quick=size == "quick")}
+
+
 def _understanding(_: Size) -> Report:
     from bench import understanding  # noqa: PLC0415
 
@@ -108,12 +116,14 @@ GROUPS: dict[str, Callable[[Size], Report]] = {
     "session": _session,
     "ros": _ros,
     "ros_rclpy": _ros_rclpy,
+    "fleet": _fleet,
     "understanding": _understanding,
     "reader": _reader,
     "objects": _objects,
 }
-DEFAULT_GROUPS = [g for g in GROUPS if not g.startswith("ros")]
-"""Every group but the robot's, which need the optional extra or ROS 2, and loopback ports."""
+DEFAULT_GROUPS = [g for g in GROUPS if not g.startswith("ros") and g != "fleet"]
+"""Every group but the robot's and the fleet's, which need optional extras or servers (ROS 2,
+PostgreSQL) and run on their own: `--only ros ros_rclpy fleet`."""
 
 
 def main() -> int:

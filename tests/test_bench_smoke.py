@@ -61,3 +61,21 @@ def test_ros_reports_decoding_and_the_end_to_end_delay(tmp_path: Path) -> None:
     end_to_end = ros["end_to_end"]
     assert end_to_end["published"] >= 10
     assert end_to_end["handled"] == end_to_end["published"]  # every message handled, none queued
+
+
+@pytest.mark.skipif(
+    importlib.util.find_spec("psycopg") is None
+    or not Path("/usr/lib/postgresql/15/bin/initdb").exists(),
+    reason="the fleet benchmark needs the postgres extra and Debian's PostgreSQL 15 binaries",
+)
+def test_the_fleet_benchmark_reports_both_stores(tmp_path: Path) -> None:
+    """Tiny sizes, against the benchmark's own private server on a Unix socket."""
+    report = _bench(tmp_path, "fleet")["fleet"]
+    assert [(r["store"], r["scenes"]) for r in report["single"]] == [
+        ("postgres", 20),
+        ("sqlite", 20),
+    ]
+    assert {"open_s", "recognise_ms", "teach_ms", "refresh_ms", "rss_mb"} <= set(
+        report["single"][0]
+    )
+    assert report["fleet"]["postgres"]["scenes_after"] == 20 + 4 * 2  # each robot taught 2
