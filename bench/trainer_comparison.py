@@ -39,7 +39,7 @@ import subprocess
 import sys
 import time
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -183,6 +183,10 @@ def training(near: IntentModel, *, repeats: int) -> dict[str, Any]:
         "disagreements": sum(a != b for a, b in zip(mine, theirs, strict=True)),
         "hand_training_accuracy": _share(a == t for a, t in zip(mine, truth, strict=True)),
         "sklearn_training_accuracy": _share(b == t for b, t in zip(theirs, truth, strict=True)),
+        "hand_primal_objective": primal(my_decision, truth, last.hand.weights, last.hand.bias),
+        "sklearn_primal_objective": primal(
+            their_decision, truth, last.sklearn.coef_.T, last.sklearn.intercept_
+        ),
         "decision_max_abs_difference": float(np.abs(their_decision - my_decision).max()),
         "decision_correlation": float(
             np.corrcoef(their_decision.ravel(), my_decision.ravel())[0, 1]
@@ -190,7 +194,19 @@ def training(near: IntentModel, *, repeats: int) -> dict[str, Any]:
     }
 
 
-def _share(hits: Any) -> float:
+def primal(decision: Any, labels: Sequence[int], weights: Any, bias: Any) -> float:
+    """The one-against-the-rest problem both solve, summed over intents: half the squared
+    norm of the weights and intercept plus C times the squared hinge losses (lower is nearer
+    the optimum)."""
+    signs = -np.ones(decision.shape)
+    signs[np.arange(len(labels)), np.asarray(labels)] = 1.0
+    losses = np.maximum(0.0, 1.0 - signs * decision) ** 2
+    norms = float(np.sum(np.asarray(weights, dtype=np.float64) ** 2))
+    norms += float(np.sum(np.asarray(bias, dtype=np.float64) ** 2))
+    return 0.5 * norms + hand.COST * float(losses.sum())
+
+
+def _share(hits: Iterable[bool]) -> float:
     found = list(hits)
     return sum(found) / max(1, len(found))
 
@@ -206,7 +222,7 @@ def fold(batch: str) -> dict[str, Any]:
     near = neighbours_of(kept)
     fitted = fit_both(near)
     index = {intent: k for k, intent in enumerate(near.intents)}
-    mine = theirs = agreed = 0
+    mine = theirs = agreed = only_mine = only_theirs = 0
     for ex in left_out:
         _, columns, values = near.read(ex.read_as)
         hand_best = int(np.argmax(fitted.hand.decision(columns, values)))
@@ -216,6 +232,8 @@ def fold(batch: str) -> dict[str, Any]:
         mine += hand_best == truth
         theirs += sklearn_best == truth
         agreed += hand_best == sklearn_best
+        only_mine += hand_best == truth != sklearn_best
+        only_theirs += sklearn_best == truth != hand_best
     count = max(1, len(left_out))
     return {
         "batch": batch,
@@ -223,6 +241,8 @@ def fold(batch: str) -> dict[str, Any]:
         "hand_intent_accuracy": mine / count,
         "sklearn_intent_accuracy": theirs / count,
         "agreement": agreed / count,
+        "only_hand_right": only_mine,
+        "only_sklearn_right": only_theirs,
         "hand_train_s": fitted.hand_s,
         "sklearn_train_s": fitted.sklearn_s,
     }
@@ -244,10 +264,10 @@ def leave_one_batch_out(labelled: Sequence[Labelled], *, limit: int | None) -> d
     workers = max(1, min(2, os.cpu_count() or 1))
     with ProcessPoolExecutor(max_workers=workers) as pool:
         folds = list(pool.map(fold, batches))
-    lines = sum(f["lines"] for f in folds)
+    lines = sum(int(f["lines"]) for f in folds)
 
     def pooled(key: str) -> float:
-        return sum(f[key] * f["lines"] for f in folds) / max(1, lines)
+        return float(sum(f[key] * f["lines"] for f in folds)) / max(1, lines)
 
     return {
         "always_trained": sorted(ALWAYS_TRAINED),
@@ -257,6 +277,8 @@ def leave_one_batch_out(labelled: Sequence[Labelled], *, limit: int | None) -> d
         "hand_intent_accuracy": pooled("hand_intent_accuracy"),
         "sklearn_intent_accuracy": pooled("sklearn_intent_accuracy"),
         "agreement": pooled("agreement"),
+        "only_hand_right": sum(int(f["only_hand_right"]) for f in folds),
+        "only_sklearn_right": sum(int(f["only_sklearn_right"]) for f in folds),
         "hand_mean_of_folds": statistics.mean(f["hand_intent_accuracy"] for f in folds),
         "sklearn_mean_of_folds": statistics.mean(f["sklearn_intent_accuracy"] for f in folds),
     }
@@ -355,6 +377,11 @@ def recommendation(train: dict[str, Any], folds: dict[str, Any], read: dict[str,
     sklearn_p95 = read["sklearn_transform_p95_ms"]
     hand_p95 = read["intent_model_read_p95_ms"]
     imported = read["import_s"]["sklearn.feature_extraction.text_over_nothing"]
+    nearer = (
+        "its solution the nearer the optimum of that problem"
+        if train["sklearn_primal_objective"] <= train["hand_primal_objective"]
+        else "the numpy solution the nearer the optimum of that problem"
+    )
     training_verdict = (
         "sklearn does the same thing and should train the weights in the `train` extra"
         if faster and as_good
@@ -365,9 +392,13 @@ def recommendation(train: dict[str, Any], folds: dict[str, Any], read: dict[str,
         f"coordinate descent, C={hand.COST}, regularised intercept) on the same rows in "
         f"{train['sklearn_train_s']:.2f} s against {train['hand_train_s']:.2f} s "
         f"({train['hand_train_s'] / max(train['sklearn_train_s'], 1e-9):.0f}x), reads the same "
-        f"intent as the numpy model on {train['agreement']:.2%} of the examples, and leaving "
-        f"each batch out it reads {folds['sklearn_intent_accuracy']:.2%} of the left-out "
-        f"examples right against {folds['hand_intent_accuracy']:.2%} ({lobo_gap:+.2%}): "
+        f"intent as the numpy model on {train['agreement']:.2%} of the example rows, "
+        f"{nearer} (primal objective {train['sklearn_primal_objective']:.0f} against "
+        f"{train['hand_primal_objective']:.0f}), and leaving each batch out it reads "
+        f"{folds['sklearn_intent_accuracy']:.2%} of the left-out examples right against "
+        f"{folds['hand_intent_accuracy']:.2%} ({lobo_gap:+.2%}; where the two differ sklearn "
+        f"alone is right on {folds['only_sklearn_right']} and numpy alone on "
+        f"{folds['only_hand_right']}): "
         f"{training_verdict} (`python -m scenechat.language train`, which writes the shipped "
         f"weights), with the weights saved as the same arrays so reading never imports it. The "
         f"numpy trainer cannot simply go: when a user's language differs from the shipped one "
@@ -392,6 +423,7 @@ def machine() -> dict[str, Any]:
         "python": platform.python_version(),
         "platform": platform.platform(),
         "cpus": os.cpu_count(),
+        "load_average_1_5_15_min": list(os.getloadavg()),
         "numpy": np.__version__,
         "scipy": scipy.__version__,
         "scikit_learn": sklearn.__version__,
@@ -399,6 +431,7 @@ def machine() -> dict[str, Any]:
 
 
 def run(*, quick: bool = False) -> dict[str, Any]:
+    box = machine()  # the load average before this script adds to it
     description = Description.shipped()
     labelled = examples(description)
     near = neighbours_of(labelled)
@@ -407,7 +440,7 @@ def run(*, quick: bool = False) -> dict[str, Any]:
     read = reading(labelled, near, utterances=50 if quick else UTTERANCES)
     report: dict[str, Any] = {
         "date": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
-        "machine": machine(),
+        "machine": box,
         "language_key": LanguageModel(description).neighbours_key,
         "settings": {
             "hand": hand.SETTINGS,
@@ -428,6 +461,12 @@ def run(*, quick: bool = False) -> dict[str, Any]:
 
 def show(report: dict[str, Any]) -> None:
     train, folds, read = report["training"], report["leave_one_batch_out"], report["reading"]
+    box = report["machine"]
+    print(
+        f"Python {box['python']} on {box['platform']}, {box['cpus']} CPUs, load average "
+        f"{box['load_average_1_5_15_min'][0]:.1f} at the start; scikit-learn "
+        f"{box['scikit_learn']}, scipy {box['scipy']}, numpy {box['numpy']}"
+    )
     print_table(
         f"Training on all {train['examples']} examples ({train['rows']} rows, "
         f"{train['features']} features)",
@@ -437,16 +476,19 @@ def show(report: dict[str, Any]) -> None:
             ["accuracy on its training rows", train["hand_training_accuracy"],
              train["sklearn_training_accuracy"]],
             ["same intent as the other", train["agreement"], train["agreement"]],
+            ["primal objective (lower: nearer optimum)", train["hand_primal_objective"],
+             train["sklearn_primal_objective"]],
             ["leave one batch out, pooled", folds["hand_intent_accuracy"],
              folds["sklearn_intent_accuracy"]],
         ],
     )  # fmt: skip
     print_table(
         "Leave one batch out: intent of the linear model alone",
-        ["batch", "lines", "numpy", "sklearn", "agree"],
+        ["batch", "lines", "numpy", "sklearn", "agree", "only numpy right",
+         "only sklearn right"],
         [
             [f["batch"], f["lines"], f["hand_intent_accuracy"], f["sklearn_intent_accuracy"],
-             f["agreement"]]
+             f["agreement"], f["only_hand_right"], f["only_sklearn_right"]]
             for f in folds["folds"]
         ],
     )  # fmt: skip
