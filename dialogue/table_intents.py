@@ -40,7 +40,7 @@ def attribute(ctx: Context, utterance: str, request: Request) -> Turn:
     that the robot cannot see colours, said of the object meant with what it does perceive.
     When the words fit no object on the table, that it cannot answer such questions at all."""
     found = resolution(ctx, request.object or "")
-    if not found.candidates:
+    if not found.candidates and found.pronoun is None:  # "how big is the moon?"
         return ctx.turn(utterance, "unknown", replies.OUT_OF_DOMAIN)
     referred = referred_object(ctx, utterance, "describe", request.object or "", found)
     if isinstance(referred, Turn):

@@ -169,10 +169,11 @@ class Reader:
         if scores.best[1] < settings.unknown_below or best.confidence < settings.nothing_below:
             closest = self._closest(scores)
             return Reading(replace(best, intent="unknown", confidence=0.0, closest=closest))
-        best = about_an_attribute(
-            about_what_exists(
-                best, names=known.folded, things=things, confirm_below=settings.confirm_below
-            )
+        best = about_what_exists(  # a property asked of "it" is of an object, not the table
+            about_an_attribute(best),
+            names=known.folded,
+            things=things,
+            confirm_below=settings.confirm_below,
         )
         second = self._request(ranked[1], matches, wording) if len(ranked) > 1 else None
         if second is not None and (
