@@ -205,15 +205,15 @@ class Reader:
         """Each naming intent scored again with the name its template found as a stand-in
         word: a new name ("this is a long shelf") is compared as the examples' names are."""
         rescored = dict(scores.ranked)
-        for intent, reading in matches.items():
-            if intent in NAMING and reading.slot_words:
-                text = delexicalised(wording, known, things, names_at=reading.slot_words)
-                placed = self.model.intent_score(text, reading.form.intent)
-                rescored[reading.form.intent] = max(rescored[reading.form.intent], placed)
+        for intent, matched in matches.items():
+            if intent in NAMING and matched.slot_words:
+                text = delexicalised(wording, known, things, names_at=matched.slot_words)
+                placed = self.model.intent_score(text, matched.form.intent)
+                rescored[matched.form.intent] = max(rescored[matched.form.intent], placed)
         return Scores(tuple(sorted(rescored.items(), key=lambda item: -item[1])))
 
-    def _names_known(self, reading: TemplateMatch, known: Names) -> bool:
-        said = [str(reading.slots[s]).casefold() for s in ("name", "other") if s in reading.slots]
+    def _names_known(self, matched: TemplateMatch, known: Names) -> bool:
+        said = [str(matched.slots[s]).casefold() for s in ("name", "other") if s in matched.slots]
         score = self.settings.known_name_score
         return all(s in known.folded or known.spelt_close(s, score=score) for s in said)
 
@@ -236,15 +236,15 @@ class Reader:
         about = settings.about_learned
         combined = []
         for intent, score in scores.ranked:
-            reading = matches.get(intent)
+            matched = matches.get(intent)
             bonus = 0.0
-            if reading is not None:
-                bonus = settings.template_bonus * min(1.0, max(0.0, reading.fit + 1) / 3)
-                if intent in about and not self._names_known(reading, names):
+            if matched is not None:
+                bonus = settings.template_bonus * min(1.0, max(0.0, matched.fit + 1) / 3)
+                if intent in about and not self._names_known(matched, names):
                     bonus -= about[intent]
-                if intent in ABOUT_OBJECTS and not _things_named(reading, things):
+                if intent in ABOUT_OBJECTS and not _things_named(matched, things):
                     bonus -= settings.unknown_thing_cost
-                elif intent in ABOUT_OBJECTS and _points_at_a_scene(reading, names, wording):
+                elif intent in ABOUT_OBJECTS and _points_at_a_scene(matched, names, wording):
                     bonus -= settings.unknown_thing_cost  # "the tea corner ..., get rid of it"
                 if intent == "edit" and _EDITING.search(wording.plain) is None:
                     bonus -= settings.unknown_thing_cost  # "is the cup in front of the book?"
@@ -263,15 +263,15 @@ class Reader:
         self, ranked: tuple[Intent, float], matches: dict[str, TemplateMatch], wording: Wording
     ) -> Request:
         intent, confidence = ranked
-        reading = matches.get(intent)
-        slots = dict(reading.slots) if reading else {}
+        matched = matches.get(intent)
+        slots = dict(matched.slots) if matched else {}
         has_all = intent not in NEEDS or any(need <= slots.keys() for need in NEEDS[intent])
         if not has_all and self._stopped_short(wording, intent):
             has_all = True  # "where is the": the handler asks for what is missing
         return Request(
             intent,
             confidence=confidence if has_all else min(confidence, self.settings.ask_below - 0.01),
-            corrected=corrected_text(wording, keep=reading.slot_words if reading else frozenset()),
+            corrected=corrected_text(wording, keep=matched.slot_words if matched else frozenset()),
             **{k: v for k, v in slots.items() if k in REQUEST_SLOTS},
         )
 
@@ -297,9 +297,9 @@ THING_SETS_KEPT = 16
 """How many tables' sets of object words are kept (a live table changes its objects)."""
 
 
-def _things_named(reading: TemplateMatch, things: frozenset[str]) -> bool:
-    said = [str(reading.slots[s]) for s in ("object", "landmark") if s in reading.slots]
-    if not said or reading.slots.get("action") == "put":  # a new object may be anything
+def _things_named(matched: TemplateMatch, things: frozenset[str]) -> bool:
+    said = [str(matched.slots[s]) for s in ("object", "landmark") if s in matched.slots]
+    if not said or matched.slots.get("action") == "put":  # a new object may be anything
         return True
     return all(names_a_thing(s, things=things) for s in said)  # "cpu": a slip of "cup"
 
@@ -322,11 +322,11 @@ def _points_back(reading: Reading) -> bool:
     return said in _POINTERS
 
 
-def _points_at_a_scene(reading: TemplateMatch, names: Names, wording: Wording) -> bool:
+def _points_at_a_scene(matched: TemplateMatch, names: Names, wording: Wording) -> bool:
     """An object phrase about a learned scene rather than a thing: one that only points back
     ("it") in an utterance that says a scene's name ("the tea corner was a mistake, get rid
     of it"), or one that holds a scene's name ("a photo of grandma's kitchen")."""
-    said = str(reading.slots.get("object", "")).casefold()
+    said = str(matched.slots.get("object", "")).casefold()
     if said in _POINTERS:
         words = [w.text for w in wording.words]
         return any(names.longest_at(words, k) for k in range(len(words)))

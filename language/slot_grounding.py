@@ -64,15 +64,15 @@ def this_table_compared(
 ) -> dict[str, TemplateMatch]:
     """A comparison of two scenes one of which is the table in front of the robot ("how close
     is the table to the library"): the current table compared with the other."""
-    reading = matches.get("similarity")
-    if reading is None or "other" not in reading.slots:
+    matched = matches.get("similarity")
+    if matched is None or "other" not in matched.slots:
         return matches
-    name, other = str(reading.slots["name"]), str(reading.slots["other"])
+    name, other = str(matched.slots["name"]), str(matched.slots["other"])
     for here, scene in ((name, other), (other, name)):
         words = set(here.casefold().split())
         if here.casefold() not in known.folded and words <= THIS_TABLE:
-            slots = {k: v for k, v in reading.slots.items() if k != "other"} | {"name": scene}
-            return {**matches, "similarity": replace(reading, slots=slots)}
+            slots = {k: v for k, v in matched.slots.items() if k != "other"} | {"name": scene}
+            return {**matches, "similarity": replace(matched, slots=slots)}
     return matches
 
 
@@ -88,14 +88,14 @@ def objects_cut_to_things(
     that goes on to another thing ("book left of the cup") is whole; one that names none is
     left."""
     mended = dict(matches)
-    for intent, reading in matches.items():
-        slots = dict(reading.slots)
+    for intent, matched in matches.items():
+        slots = dict(matched.slots)
         for slot in OBJECT_PHRASES:
             said = slots.get(slot)
             if isinstance(said, str):
                 slots[slot] = cut_to_things(said, things, language)
-        if slots != reading.slots:
-            mended[intent] = replace(reading, slots=slots)
+        if slots != matched.slots:
+            mended[intent] = replace(matched, slots=slots)
     return mended
 
 
@@ -180,16 +180,16 @@ def ending_in_names(
     with that name: in "is this anything like a breakfast table" the template of "is this a
     [breakfast table](name)" took "anything like a breakfast table" for the name."""
     mended = dict(matches)
-    for intent, reading in matches.items():
+    for intent, matched in matches.items():
         if intent not in about:
             continue
-        slots = dict(reading.slots)
+        slots = dict(matched.slots)
         for slot in ("name", "other"):
             said = str(slots.get(slot, "")).casefold()
             if said and said not in known.folded and (name := _known_ending(said, known)):
                 slots[slot] = " ".join(str(slots[slot]).split()[-len(name.split()) :])
-        if slots != reading.slots:
-            mended[intent] = replace(reading, slots=slots)
+        if slots != matched.slots:
+            mended[intent] = replace(matched, slots=slots)
     return mended
 
 
@@ -198,10 +198,10 @@ def renamed_apart(
 ) -> dict[str, TemplateMatch]:
     """A rename whose two names were said side by side ("call the tea corner tea nook"), cut
     after the longest learned name they begin with rather than after the first word."""
-    reading = matches.get("rename")
-    if reading is None or "name" not in reading.slots or "new_name" not in reading.slots:
+    matched = matches.get("rename")
+    if matched is None or "name" not in matched.slots or "new_name" not in matched.slots:
         return matches
-    name, new_name = str(reading.slots["name"]), str(reading.slots["new_name"])
+    name, new_name = str(matched.slots["name"]), str(matched.slots["new_name"])
     side_by_side = f"{name} {new_name}".casefold()
     if name.casefold() in known.folded or side_by_side not in wording.typed.casefold():
         return matches
@@ -212,8 +212,8 @@ def renamed_apart(
             rest = clean_name(" ".join(typed[k:]).lstrip("-=>: ")).split(" ")
             # "call the tea corner the tea nook": not "the tea nook"
             new = " ".join(_without_leading(rest, ARTICLES | DEMONSTRATIVES))
-            slots = {**reading.slots, "name": " ".join(typed[:k]), "new_name": new}
-            return {**matches, "rename": replace(reading, slots=slots)}
+            slots = {**matched.slots, "name": " ".join(typed[:k]), "new_name": new}
+            return {**matches, "rename": replace(matched, slots=slots)}
     return matches
 
 
@@ -261,17 +261,17 @@ def snapped_to_names(
     if not said_names:
         return matches
     mended = dict(matches)
-    for intent, reading in matches.items():
+    for intent, matched in matches.items():
         if intent not in about:
             continue
-        slots = dict(reading.slots)
+        slots = dict(matched.slots)
         for slot in ("name", "other"):
             said = str(slots.get(slot, ""))
             if said and said.casefold() not in known.folded:
                 snapped = _snapped(said, said_names)
                 slots[slot] = snapped if snapped is not None else said
-        if slots != reading.slots and slots.get("name") != slots.get("other"):
-            mended[intent] = replace(reading, slots=slots)
+        if slots != matched.slots and slots.get("name") != slots.get("other"):
+            mended[intent] = replace(matched, slots=slots)
     return mended
 
 
@@ -300,14 +300,14 @@ def after_lead_ins(
     """Names that begin with words of the language up to "as" ("known as cup parade",
     "it as maths homework"), without them: those words say how it is named, not the name."""
     mended = dict(matches)
-    for intent, reading in matches.items():
-        slots = dict(reading.slots)
+    for intent, matched in matches.items():
+        slots = dict(matched.slots)
         for slot in NAMED_SLOTS:
             said = str(slots.get(slot, ""))
             if said and said.casefold() not in known.folded:
                 slots[slot] = name_after_lead_in(said, language)
-        if slots != reading.slots:
-            mended[intent] = replace(reading, slots=slots)
+        if slots != matched.slots:
+            mended[intent] = replace(matched, slots=slots)
     return mended
 
 
@@ -386,8 +386,8 @@ def renamed_after_name(
         return matches
     slots = {"name": clean_name(wording.span(first, last)), "new_name": new_name}
     inside = frozenset(range(first, last + 1)) | frozenset(new)
-    reading = TemplateMatch(form, {**form.fixed, **slots}, 0, FOUND_NAME_FIT, inside)
-    return {**matches, "rename": reading}
+    matched = TemplateMatch(form, {**form.fixed, **slots}, 0, FOUND_NAME_FIT, inside)
+    return {**matches, "rename": matched}
 
 
 def _without_leading(words: list[str], drop: frozenset[str]) -> list[str]:
