@@ -118,9 +118,13 @@ def check(ctx: Context, utterance: str, request: Request) -> Turn:
         return referred
     object_id = referred[0]
     landmark_ids = [i for i, _ in landmarks if i != object_id]
-    degree = relation_holds(ctx.world, object_id, relation, landmark_ids)
+    each = len(landmark_ids) > 1 and relation != "between"
+    if each:  # "is the cup right of both books?": of each of them, not of the best one
+        degree = min(relation_holds(ctx.world, object_id, relation, [one]) for one in landmark_ids)
+    else:
+        degree = relation_holds(ctx.world, object_id, relation, landmark_ids)
     ctx.mention(object_id)
-    reply = _answered(_fact(object_id, relation, landmark_ids), degree)
+    reply = _answered(_fact(object_id, relation, landmark_ids, each=each), degree)
     return ctx.turn(utterance, "check", reply, objects=[object_id, *landmark_ids])
 
 
@@ -159,9 +163,11 @@ def _any_such(
     return ctx.turn(utterance, "check", _answered(fact, degree), objects=[object_id, *landmark_ids])
 
 
-def _fact(object_id: str, relation: str, landmark_ids: list[str]) -> str:
+def _fact(object_id: str, relation: str, landmark_ids: list[str], *, each: bool = False) -> str:
     place = replies.place_words(relation)
     others = replies.joined(landmark_ids) if landmark_ids else "itself"
+    if each:
+        others = f"both {others}" if len(landmark_ids) == 2 else f"each of {others}"
     return f"{object_id} is {place} {others}"
 
 
