@@ -19,7 +19,7 @@ from scenechat.grounding import ros_messages
 from scenechat.grounding.detections import MappedFrame, frame_from_detections
 from scenechat.grounding.errors import FrameError, MiddlewareError
 from scenechat.grounding.frame import Frame
-from scenechat.grounding.newest import NewestFrame
+from scenechat.grounding.newest import MessageFrames, NewestFrame
 from scenechat.grounding.skip_log import Reporter, SkipLog
 
 BAG_SUFFIXES = (".mcap", ".db3")
@@ -96,7 +96,7 @@ def bag_frame(
     return decode_frame(messages[chosen], source=f"{path}#{chosen}", synonyms=synonyms).frame
 
 
-class BagReplay:
+class BagReplay(MessageFrames):
     """Replays a bag's detections at their recorded pace; `latest()` as FrameStream's."""
 
     def __init__(
@@ -115,16 +115,6 @@ class BagReplay:
         self._stopped = threading.Event()
         self._thread = threading.Thread(target=self._run, name="scenechat-bag", daemon=True)
         self._thread.start()
-
-    @property
-    def skipped(self) -> int:
-        return self.log.skipped
-
-    def latest(self) -> Frame | None:
-        return self.slot.take()
-
-    def wait_for_first(self, timeout_s: float) -> bool:
-        return self.slot.wait(timeout_s)
 
     def close(self) -> None:
         self._stopped.set()

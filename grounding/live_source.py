@@ -15,12 +15,11 @@ from typing import Any
 from scenechat.grounding import ros_messages
 from scenechat.grounding.detections import frame_from_detections
 from scenechat.grounding.errors import FrameError
-from scenechat.grounding.frame import Frame
-from scenechat.grounding.newest import NewestFrame
+from scenechat.grounding.newest import MessageFrames, NewestFrame
 from scenechat.grounding.skip_log import Reporter, SkipLog
 
 
-class LiveFrameSource:
+class LiveFrameSource(MessageFrames):
     """Frames from Detection3DArray messages on one topic; `latest()` as FrameStream's."""
 
     def __init__(
@@ -36,17 +35,7 @@ class LiveFrameSource:
         self._count = 0
         self._on_close: list[Callable[[], None]] = []
 
-    @property
-    def skipped(self) -> int:
-        return self.log.skipped
-
-    # -- the interface the dialogue sees (as FrameStream's) ---------------------------------
-    def latest(self) -> Frame | None:
-        return self.slot.take()
-
-    def wait_for_first(self, timeout_s: float) -> bool:
-        return self.slot.wait(timeout_s)
-
+    # -- the interface the dialogue sees (as FrameStream's; the rest is MessageFrames') -----
     def close(self) -> None:
         while self._on_close:
             self._on_close.pop()()

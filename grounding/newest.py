@@ -11,6 +11,7 @@ import threading
 import time
 
 from scenechat.grounding.frame import Frame
+from scenechat.grounding.skip_log import SkipLog
 
 
 class NewestFrame:
@@ -49,3 +50,21 @@ class NewestFrame:
         """Seconds since the last frame was put, or None before the first."""
         last = self.last_put_monotonic
         return None if last is None else time.monotonic() - last
+
+
+class MessageFrames:
+    """What the dialogue sees of a source of robot messages (a live topic, a bag): the newest
+    frame its thread put, and how many bad messages it skipped."""
+
+    slot: NewestFrame
+    log: SkipLog
+
+    @property
+    def skipped(self) -> int:
+        return self.log.skipped
+
+    def latest(self) -> Frame | None:
+        return self.slot.take()
+
+    def wait_for_first(self, timeout_s: float) -> bool:
+        return self.slot.wait(timeout_s)

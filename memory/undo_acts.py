@@ -8,7 +8,7 @@ with it: then nothing changes and `MemoryConflictError` says who.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import Any
@@ -39,11 +39,10 @@ class UndoActs:
     robot: str
     changes_here: int
 
-    def _transaction(self) -> AbstractContextManager[None]:
-        raise NotImplementedError
-
-    def _write_block(self, scene_id: int, pairs: dict[Pair, float], ids: Mapping[str, int]) -> None:
-        raise NotImplementedError
+    _transaction: Callable[[], AbstractContextManager[None]]
+    """One write transaction of the memory (SceneMemory's), under its writers' lock."""
+    _write_block: Callable[[int, dict[Pair, float], Mapping[str, int]], None]
+    """Store one scene's hierarchy block (SceneMemory's)."""
 
     def undo(self) -> Undone | None:
         """Revert this robot's last change (learn, widen, forget or rename); None when there is
